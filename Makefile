@@ -1,0 +1,53 @@
+# Build and test frame for pviaduct-lite (GNU make).
+#   make book   -> executes the notebooks and builds the HTML book in _build/html (strict)
+#   make test   -> unit tests (tests/) and notebook smoke tests (nbval, notebooks/)
+#   make clean  -> removes build outputs; `make distclean` also removes the venv
+
+SHELL       := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+PYTHON      ?= python3
+VENV        := .venv
+BIN         := $(VENV)/bin
+CONSTRAINTS := .ci/constraints.txt
+STAMP       := $(VENV)/.installed
+
+# Look up Jupyter kernels (the "python3" kernel) in the venv first, so notebooks
+# run with the venv's interpreter even if a user-level kernelspec exists.
+export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: help venv book test clean distclean
+
+help:
+	@echo "make book       build the book into _build/html (notebooks executed, warnings are errors)"
+	@echo "make test       run pytest on tests/ and nbval on notebooks/"
+	@echo "make clean      remove build outputs (keeps .venv)"
+	@echo "make distclean  clean + remove .venv"
+
+venv: $(STAMP)
+
+# Reinstalls whenever pyproject.toml or the constraints change.
+$(STAMP): pyproject.toml $(CONSTRAINTS)
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -e . -c $(CONSTRAINTS)
+	touch $@
+
+book: $(STAMP)
+	$(BIN)/jupyter-book build --all -W -n --keep-going .
+
+# Both suites always run; the target fails if either fails.
+test: $(STAMP)
+	status=0; \
+	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests || status=1; \
+	$(BIN)/python -m pytest -p no:cacheprovider --nbval-lax notebooks || status=1; \
+	exit $$status
+
+clean:
+	rm -rf _build papermill_runs bench_output .pytest_cache .jupyter_cache *.egg-info
+	find . -path ./$(VENV) -prune -o \( -name __pycache__ -o -name .ipynb_checkpoints \) -type d -print0 | xargs -0 rm -rf
+
+distclean: clean
+	rm -rf $(VENV)

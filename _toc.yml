@@ -1,0 +1,14 @@
+# Table of contents (format jb-book). Only these files are built.
+format: jb-book
+root: book/intro
+parts:
+  - caption: Chapters
+    chapters:
+      - file: notebooks/01_cole_cole
+      - file: notebooks/02_elements
+      - file: notebooks/03_cell_floquet
+      - file: notebooks/04_seismic
+  - caption: Reference
+    chapters:
+      - file: book/reproduce
+      - file: book/references

@@ -1,0 +1,115 @@
+"""Band structure of the periodic viaduct (free waves, fixed pier bases).
+
+For a real modulus E the Floquet-reduced stiffness K(k) of
+:mod:`pviaduct_lite.cell` is Hermitian and M real symmetric, so the free
+waves e^{i(omega t - kx)} of the infinite viaduct satisfy
+
+    K(k) phi = omega^2 M phi,   kL in [0, pi]  (first Brillouin zone; K(-k) = conj K(k)).
+
+Each band n is the curve omega_n(k); a frequency covered by no band is in a
+stop band (no wave propagates there).  Frequencies in Hz, wavenumbers in rad/m.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from .cell import Cell
+
+
+@dataclass(frozen=True)
+class Bands:
+    """Band structure: ``f[i, n]`` (Hz) of band n at ``kL[i]`` (rad)."""
+
+    kL: NDArray
+    f: NDArray
+    E: float
+
+    @property
+    def ranges(self) -> NDArray:
+        """(n_bands, 2): lowest and highest frequency of each band (pass bands), Hz."""
+        return np.stack([self.f.min(axis=0), self.f.max(axis=0)], axis=1)
+
+    def stop_bands(self) -> list[tuple[float, float]]:
+        """Frequency gaps (Hz) between the union of the computed pass bands,
+        from 0 Hz up to the top of the highest band computed."""
+        r = self.ranges[np.argsort(self.ranges[:, 0])]
+        gaps, top = [], 0.0
+        for lo, hi in r:
+            if lo > top:
+                gaps.append((top, float(lo)))
+            top = max(top, float(hi))
+        return gaps
+
+    def pass_bands(self) -> list[tuple[float, float]]:
+        """Merged pass bands (Hz): the union of the band ranges."""
+        r = self.ranges[np.argsort(self.ranges[:, 0])]
+        merged: list[list[float]] = []
+        for lo, hi in r:
+            if merged and lo <= merged[-1][1]:
+                merged[-1][1] = max(merged[-1][1], float(hi))
+            else:
+                merged.append([float(lo), float(hi)])
+        return [tuple(m) for m in merged]
+
+
+def floquet_eigenfrequencies(cell: Cell, k: float, n_bands: int,
+                             E: float | None = None) -> NDArray:
+    """Lowest ``n_bands`` eigenfrequencies (Hz) of the cell at wavenumber k (rad/m),
+    fixed pier base, real modulus E (default the cell's E_ref)."""
+    if n_bands < 1:
+        raise ValueError(f"n_bands = {n_bands} must be >= 1")
+    fr = cell.free
+    if n_bands > len(fr):
+        raise ValueError(f"n_bands = {n_bands} exceeds the {len(fr)} free dofs of the cell")
+    if E is not None and (np.iscomplexobj(E) or E <= 0):
+        raise ValueError("the band structure needs a real modulus E > 0 (Pa)")
+    K = cell.stiffness(k, E)[fr][:, fr]
+    M = cell.M[fr][:, fr]
+    return lowest_frequencies(K, M, n_bands)
+
+
+def lowest_frequencies(K, M, n: int) -> NDArray:
+    """Lowest n eigenfrequencies (Hz) of K phi = omega^2 M phi (K Hermitian, M SPD).
+
+    Shift-invert Lanczos (ARPACK) about sigma = -1 rad^2/s^2, below the
+    spectrum: the eigenvalues come out with a *relative* accuracy near round-off.
+    A dense eigh would give only eps * lambda_max absolute accuracy, and the
+    cell's stiff axial and high bending modes make lambda_max / lambda_min ~ 1e9,
+    which would leave ~1e-6 relative error in the lowest bands.
+    """
+    if n >= K.shape[0] - 1:
+        w2 = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)[:n]
+    else:
+        w2 = spla.eigsh(K.tocsc(), k=n, M=M.tocsc(), sigma=-1.0, which="LM",
+                        return_eigenvectors=False, tol=1e-14)
+    w2 = np.sort(np.real(w2))
+    return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+
+
+def band_structure(cell: Cell, n_k: int = 41, n_bands: int = 10,
+                   E: float | None = None) -> Bands:
+    """Band structure over kL in [0, pi] with ``n_k`` points (Hz).
+
+    Parameters
+    ----------
+    cell : Cell
+        Assembled cell (either plane).
+    n_k : int
+        Number of wavenumbers, >= 2.
+    n_bands : int
+        Number of bands (lowest eigenfrequencies) per wavenumber.
+    E : float, optional
+        Real Young's modulus in Pa (default E_inf, the cell's E_ref).
+    """
+    if n_k < 2:
+        raise ValueError(f"n_k = {n_k} must be >= 2")
+    kL = np.linspace(0.0, np.pi, n_k)
+    L = cell.params.L
+    f = np.array([floquet_eigenfrequencies(cell, x / L, n_bands, E) for x in kL])
+    return Bands(kL=kL, f=f, E=float(cell.E_ref if E is None else E))
