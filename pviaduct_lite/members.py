@@ -54,8 +54,10 @@ def simply_supported_frequencies(EI: float, mu: float, length: float, n_modes: i
 def cantilever_roots(n_modes: int) -> NDArray:
     """Roots beta_n L of 1 + cos(x) cosh(x) = 0 (1.8751, 4.6941, 7.8548, ...)."""
     f = lambda x: np.cos(x) + 1.0 / np.cosh(x)  # same roots, no overflow  # noqa: E731
-    # one root in each interval ((n - 1/2) pi, n pi) since 1/cosh(x) is small
-    return np.array([brentq(f, (n - 0.5) * np.pi, n * np.pi, xtol=1e-15)
+    # one root within 0.5 of each (2n - 1) pi / 2, where cos changes sign
+    # (1/cosh x is below 0.61 there, smaller than |cos| at the bracket ends)
+    return np.array([brentq(f, (2 * n - 1) * np.pi / 2 - 0.5, (2 * n - 1) * np.pi / 2 + 0.5,
+                            xtol=1e-15)
                      for n in range(1, n_modes + 1)])
 
 
