@@ -22,6 +22,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from . import elements
+from .eigen import lowest_frequencies
 from .cell import DOF_NAMES, _BEAM, _PIER, check_plane, springs
 from .material import Modulus, cole_cole_modulus
 from .parameters import Parameters
@@ -114,9 +115,7 @@ def ring_eigenfrequencies(p: Parameters, plane: str, n_spans: int, n_modes: int,
     free = np.setdiff1d(np.arange(net.n), bases)
     Kf = K[free][:, free].real.tocsc()
     Mf = M[free][:, free].tocsc()
-    w2 = spla.eigsh(Kf, k=n_modes, M=Mf, sigma=-1.0, which="LM",
-                    return_eigenvectors=False, tol=1e-14)
-    return np.sqrt(np.clip(np.sort(w2), 0, None)) / (2 * np.pi)
+    return lowest_frequencies(Kf, Mf, n_modes)
 
 
 def finite_viaduct_seismic(p: Parameters, plane: str, n_spans: int,

@@ -7,11 +7,11 @@ Euler-Bernoulli values they must approach (Blevins 1979, Table 8-1).  Hz.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from . import elements
+from .eigen import lowest_frequencies
 
 
 def fe_bending_frequencies(EI: float, mu: float, length: float, n_el: int,
@@ -31,9 +31,7 @@ def fe_bending_frequencies(EI: float, mu: float, length: float, n_el: int,
     else:
         raise ValueError(f"supports = {supports!r}; use 'simply-supported' or 'cantilever'")
     keep = np.setdiff1d(np.arange(n), fixed)
-    w2 = sla.eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True,
-                  subset_by_index=[0, n_modes - 1])
-    return np.sqrt(w2) / (2 * np.pi)
+    return lowest_frequencies(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], n_modes)
 
 
 def fe_rod_frequencies(stiff: float, inertia: float, length: float, n_el: int,
@@ -41,8 +39,7 @@ def fe_rod_frequencies(stiff: float, inertia: float, length: float, n_el: int,
     """Fixed-free bar (stiff = EA, inertia = rho A) or shaft (GJ, rho I_p), Hz."""
     Ke, Me = elements.bar(stiff, inertia, length / n_el)
     K, M = elements.assemble_chain(Ke, Me, n_el)
-    w2 = sla.eigh(K[1:, 1:], M[1:, 1:], eigvals_only=True, subset_by_index=[0, n_modes - 1])
-    return np.sqrt(w2) / (2 * np.pi)
+    return lowest_frequencies(K[1:, 1:], M[1:, 1:], n_modes)
 
 
 def simply_supported_frequencies(EI: float, mu: float, length: float, n_modes: int) -> NDArray:
