@@ -1,0 +1,99 @@
+"""Command line: ``python -m pviaduct_lite {bands,seismic} --json FILE [--param NAME=VALUE ...]``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from .parameters import ParameterError, Parameters
+
+
+def _pair(z: complex) -> list[float]:
+    return [float(np.real(z)), float(np.imag(z))]
+
+
+def _params(args: argparse.Namespace) -> Parameters:
+    return Parameters.paper().with_strings(args.param or [])
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, float) and not math.isfinite(o):
+        return str(o)
+    raise TypeError(type(o))
+
+
+def _write(path: str, payload: dict) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    clean = {k: ({n: (str(v) if isinstance(v, float) and not math.isfinite(v) else v)
+                  for n, v in val.items()} if k == "parameters" else val)
+             for k, val in payload.items()}
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(clean, fh, indent=1)
+
+
+def cmd_bands(args: argparse.Namespace) -> dict:
+    from .bands import band_structure
+    from .cell import build_cell
+
+    p = _params(args)
+    E = p.E_inf if args.E is None else args.E
+    if not E > 0:
+        raise ParameterError(f"--E = {E} must be a real modulus > 0 Pa")
+    b = band_structure(build_cell(p, args.plane), n_k=args.n_k, n_bands=args.n_bands, E=E)
+    return {"plane": args.plane, "E": E, "kL": b.kL.tolist(),
+            "frequencies_Hz": b.f.tolist(),
+            "pass_bands_Hz": [list(x) for x in b.pass_bands()],
+            "stop_bands_Hz": [list(x) for x in b.stop_bands()],
+            "parameters": p.as_dict()}
+
+
+def cmd_seismic(args: argparse.Namespace) -> dict:
+    from .cell import TRANSVERSE
+    from .rayleigh import rayleigh_wave
+    from .seismic import seismic_response
+
+    p = _params(args)
+    w = rayleigh_wave(p)
+    out: dict[str, Any] = {"c_S": w.c_S, "c_P": w.c_P, "c_R": w.c_R, "chi_R": w.chi_R,
+                           "k_s": p.omega_s / w.c_R * math.cos(math.radians(p.theta_s))}
+    for plane in ("in", "out"):
+        r = seismic_response(p, plane)
+        q = TRANSVERSE[plane]
+        out[plane] = {
+            "quantity": q,
+            "midspan_displacement": _pair(r.beam_local(p.L / 2, q)[0]),
+            "joint_relative": [_pair(z) for z in r.joint()],
+        }
+    out["parameters"] = p.as_dict()
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pviaduct_lite",
+                                 description="Periodic viaduct under a Rayleigh wave (SI units).")
+    sub = ap.add_subparsers(dest="command", required=True)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--json", required=True, metavar="FILE", help="output JSON file")
+    common.add_argument("--param", action="append", metavar="NAME=VALUE",
+                        help="override a parameter (repeatable), e.g. --param f_s=2.0")
+    b = sub.add_parser("bands", parents=[common], help="band structure (Hz vs kL)")
+    b.add_argument("--plane", choices=["in", "out"], required=True)
+    b.add_argument("--E", type=float, default=None, help="real modulus in Pa (default E_inf)")
+    b.add_argument("--n-k", type=int, default=41, help="wavenumbers over kL in [0, pi]")
+    b.add_argument("--n-bands", type=int, default=10, help="bands per wavenumber")
+    sub.add_parser("seismic", parents=[common], help="seismic response of the cell")
+    args = ap.parse_args(argv)
+    try:
+        payload = {"bands": cmd_bands, "seismic": cmd_seismic}[args.command](args)
+    except (ParameterError, ValueError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    _write(args.json, payload)
+    print(f"wrote {args.json}")
+    return 0
