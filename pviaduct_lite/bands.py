@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+import scipy.linalg as sla
+
 from .cell import Cell
 from .eigen import lowest_frequencies
 
@@ -94,3 +96,39 @@ def band_structure(cell: Cell, n_k: int = 41, n_bands: int = 10,
     L = cell.params.L
     f = np.array([floquet_eigenfrequencies(cell, x / L, n_bands, E) for x in kL])
     return Bands(kL=kL, f=f, E=float(cell.E_ref if E is None else E))
+
+
+#: kinetic-energy groups per plane: label -> (member, dof names)
+ENERGY_GROUPS: dict[str, dict[str, tuple[str, tuple[str, ...]]]] = {
+    "in": {"beam longitudinal": ("beam", ("ux",)), "beam vertical bending": ("beam", ("uz", "ry")),
+           "pier axial": ("pier", ("uz",)), "pier bending": ("pier", ("ux", "ry"))},
+    "out": {"beam torsion": ("beam", ("rx",)), "beam lateral bending": ("beam", ("uy", "rz")),
+            "pier torsion": ("pier", ("rz",)), "pier bending": ("pier", ("uy", "rx"))},
+}
+
+
+def band_character(cell: Cell, k: float, n_bands: int, E: float | None = None
+                   ) -> list[dict[str, float]]:
+    """Share of each mode's kinetic energy per member motion (ENERGY_GROUPS), at k.
+
+    Used to *name* bands (e.g. "beam vertical bending"): the eigenvectors of the
+    dense Floquet problem are accurate enough for energy shares even where their
+    eigenvalues are not (see :func:`~pviaduct_lite.eigen.lowest_frequencies`).
+    """
+    fr = cell.free
+    K = cell.stiffness(k, E)[fr][:, fr].toarray()
+    M = cell.M[fr][:, fr].toarray()
+    _, V = sla.eigh(K, M, subset_by_index=[0, n_bands - 1])
+    out = []
+    pos = {d: i for i, d in enumerate(fr)}
+    for j in range(n_bands):
+        phi = V[:, j]
+        shares = {}
+        for label, (member, names) in ENERGY_GROUPS[cell.plane].items():
+            nodes = np.arange((cell.n_beam if member == "beam" else cell.n_pier) + 1)
+            dof = cell.beam_dof if member == "beam" else cell.pier_dof
+            idx = [pos[d] for nm in names for d in np.atleast_1d(dof(nodes, nm)) if d in pos]
+            shares[label] = float(np.real(phi[idx].conj() @ M[np.ix_(idx, idx)] @ phi[idx]))
+        tot = sum(shares.values())
+        out.append({kk: vv / tot for kk, vv in shares.items()})
+    return out

@@ -146,3 +146,27 @@ def finite_viaduct_seismic(p: Parameters, plane: str, n_spans: int,
     u[bases] = ug
     u[free] = spla.spsolve(D[free][:, free], -D[free][:, bases] @ ug)
     return u, net, n_mid
+
+
+def ring_forced_response(p: Parameters, plane: str, n_spans: int, m: int, omega: float,
+                         u_base: NDArray, modulus: Modulus | None = None) -> NDArray:
+    """Forced response of a closed ring of ``n_spans`` spans whose pier bases move as
+    u_base e^{-i k n L}, k = 2 pi m / (n_spans L), complex modulus at omega.
+
+    On the ring this base motion is exactly Floquet-periodic, so span 0 must equal
+    the Floquet cell response at the same (omega, k) for any omega, pass bands
+    included.  Returns the complex amplitudes of span 0's dofs in the cell's
+    numbering (beam nodes, then pier nodes).
+    """
+    check_plane(plane)
+    modulus = cole_cole_modulus(p) if modulus is None else modulus
+    E = complex(modulus(omega))
+    K, M, net, bases, piers = _assemble(p, plane, n_spans, ring=True, E=E)
+    D = (K - omega**2 * M).tocsc()
+    k = 2 * np.pi * m / (n_spans * p.L)
+    ug = np.concatenate([np.asarray(u_base, complex) * np.exp(-1j * k * n * p.L) for n in piers])
+    free = np.setdiff1d(np.arange(net.n), bases)
+    u = np.zeros(net.n, complex)
+    u[bases] = ug
+    u[free] = spla.spsolve(D[free][:, free], -D[free][:, bases] @ ug)
+    return u[: net.per]
