@@ -93,7 +93,7 @@ def main() -> None:
     (d / "bench.json").write_text(json.dumps(result, indent=1))
     plot(result, d / "bench.png")
     for plane, r in result["planes"].items():
-        print(f"{plane}-plane: {r['ndof']} dofs, half-bandwidth {r['bandwidth']}; "
+        print(f"{ {'in': 'in-plane', 'out': 'out-of-plane'}[plane]}: {r['ndof']} dofs, half-bandwidth {r['bandwidth']}; "
               f"form+factor {1e3 * r['banded_form_factor_s']:.3f} ms, "
               f"form+solve 1 load {1e3 * r['banded_form_solve_1_s']:.3f} ms, "
               f"61 loads {1e3 * r['banded_form_solve_61_s']:.3f} ms "

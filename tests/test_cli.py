@@ -1,0 +1,61 @@
+"""The command line writes what the issue asks for and fails clearly on bad input."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pviaduct_lite import Parameters
+from pviaduct_lite.cell import build_cell
+from pviaduct_lite.rayleigh import rayleigh_wave
+from pviaduct_lite.seismic import seismic_response
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "pviaduct_lite", *args],
+                          capture_output=True, text=True)
+
+
+def test_seismic_json_matches_the_api(tmp_path):
+    out = tmp_path / "s.json"
+    r = run("seismic", "--json", str(out), "--param", "f_s=2.5")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    p = Parameters.paper().replace(f_s=2.5)
+    w = rayleigh_wave(p)
+    # same numbers as an independent call of the public API (exact: same code path)
+    assert d["c_R"] == pytest.approx(w.c_R, rel=1e-15)
+    assert d["chi_R"] == pytest.approx(w.chi_R, rel=1e-15)
+    for plane, q in (("in", "uz"), ("out", "uy")):
+        z = seismic_response(p, plane).beam_local(p.L / 2, q)[0]
+        assert d[plane]["midspan_displacement"] == pytest.approx([z.real, z.imag], rel=1e-12)
+    assert d["parameters"]["f_s"] == 2.5
+
+
+def test_bands_json(tmp_path):
+    out = tmp_path / "b.json"
+    r = run("bands", "--plane", "out", "--json", str(out), "--n-k", "3", "--n-bands", "4")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    assert np.allclose(d["kL"], [0, np.pi / 2, np.pi])
+    f = np.array(d["frequencies_Hz"])
+    assert f.shape == (3, 4) and np.all(np.diff(f, axis=1) >= 0)
+    # the lowest out-of-plane band at k = 0 from the library directly
+    from pviaduct_lite.bands import floquet_eigenfrequencies
+    f0 = floquet_eigenfrequencies(build_cell(Parameters.paper(), "out"), 0.0, 4)
+    assert np.allclose(f[0], f0, rtol=1e-9)
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("--param", "k_bb_uy=-3"), "k_bb_uy"),
+    (("--param", "beta=0"), "0 < beta <= 1"),
+    (("--param", "nonsense=1"), "unknown parameter 'nonsense'"),
+    (("--param", "L"), "NAME=VALUE"),
+])
+def test_bad_parameters_fail_with_a_clear_message(tmp_path, args, needle):
+    r = run("seismic", "--json", str(tmp_path / "x.json"), *args)
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert not (tmp_path / "x.json").exists()
