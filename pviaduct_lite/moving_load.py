@@ -1,0 +1,231 @@
+"""Response of the cell to distributed harmonic loads e^{i(omega t - k x)} on the beam.
+
+This is h(x, k, omega) of eq. 3 at the contact nodes, for many frequencies and
+many wavenumbers k_j = k_0 - 2 pi j / L at once (all j share e^{-ik_jL} =
+e^{-ik_0L}, hence one Floquet matrix).  It is an exact reorganisation of the
+FE solve of :mod:`pviaduct_lite.floquet` (tested against it):
+
+1. *Particular solution.*  On the uniform beam mesh every interior node of the
+   bending chain obeys Z21 u_{n-1} + (Z22 + Z11) u_n + Z12 u_{n+1} = b_n, and
+   the consistent load of e^{-ikx} is b_n = e^{-ikx_n} beta(k).  So
+   u_n = e^{-ikx_n} U with A(k) U = beta(k),
+   A = Z21 e^{ikh} + Z11 + Z22 + Z12 e^{-ikh}: the response of the infinite
+   uniform FE beam, one 2x2 solve per (omega, k).
+2. *Boundary correction.*  The particular solution violates only the equations
+   of the 9 boundary dofs (beam ends A, B and pier top P, where the springs and
+   the Floquet phase act).  The correction w solves D w = r with r on those dofs
+   only: w_b = S^{-1} r_b with S the exact condensation of the cell onto them
+   (uniform chains condensed by :mod:`pviaduct_lite.chains`), and inside the beam
+   w_c = T_c [w_A; w_B].
+3. *Output.*  u(x_c) = e^{-ik x_c} U + T_c w_b.
+
+Units: loads are N/m per unit amplitude, displacements m (or rad).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import chains, elements
+from .cell import DOF_NAMES, _BEAM, _PIER, Cell
+
+_GAUSS = np.polynomial.legendre.leggauss(24)
+
+
+def load_moments(k: NDArray, h: float, sign: float) -> NDArray:
+    """g(k) = int_0^h N(s)^T e^{-iks} ds for the Hermite element: (..., 4).
+
+    24-point Gauss-Legendre: exact to round-off for |k h| < 8 (the integrand is a
+    cubic times e^{-iks}); callers keep |k h| below that.
+    """
+    k = np.asarray(k, float)
+    if np.any(np.abs(k) * h > 8):
+        raise ValueError(f"|k h| = {np.abs(k).max() * h:.3g} > 8: the load wavelength is "
+                         "shorter than the beam elements resolve")
+    xg, wg = _GAUSS
+    s = 0.5 * h * (xg + 1)
+    N, _, _ = elements.hermite(s, h, sign)              # (24, 4)
+    e = np.exp(-1j * k[..., None] * s)                    # (..., 24)
+    return 0.5 * h * np.einsum("...g,g,gi->...i", e, wg, N)
+
+
+class MovingLoadCell:
+    """Vectorised receptance of the cell's beam to e^{-ikx} loads (see module doc).
+
+    Parameters
+    ----------
+    cell : Cell
+        Assembled cell of one plane; its modulus gives s(omega).
+    stride : int
+        Contact nodes are beam nodes 0, stride, 2 stride, ... < n_beam.
+    """
+
+    def __init__(self, cell: Cell, stride: int = 2) -> None:
+        p = cell.params
+        if stride < 1 or p.n_beam % stride:
+            raise ValueError(f"stride = {stride} must divide n_beam = {p.n_beam}")
+        self.cell, self.p, self.stride = cell, p, stride
+        names = DOF_NAMES[cell.plane]
+        E, G = cell.E_ref, cell.E_ref / (2 * (1 + p.nu))
+        bs, ps = cell.beam_section, cell.pier_section
+        plane = cell.plane
+        self.h = p.L / p.n_beam
+        hp = p.L_d / p.n_pier
+        ax, w, phi, self.sign, kind = _BEAM[plane]
+        bI = bs.I_bend_in if plane == "in" else bs.I_bend_out
+        self.Kb, self.Mb = elements.bending(E * bI, p.rho * bs.A, self.h, self.sign)
+        self.Ka, self.Ma = (elements.bar(E * bs.A, p.rho * bs.A, self.h) if kind == "bar"
+                            else elements.torsion(G * bs.J, p.rho * bs.I_p, self.h))
+        pax, pw, pphi, psign, pkind = _PIER[plane]
+        pI = ps.I_bend_in if plane == "in" else ps.I_bend_out
+        self.Kpb, self.Mpb = elements.bending(E * pI, p.rho * ps.A, hp, psign)
+        self.Kpa, self.Mpa = (elements.bar(E * ps.A, p.rho * ps.A, hp) if pkind == "bar"
+                              else elements.torsion(G * ps.J, p.rho * ps.I_p, hp))
+        # positions in the 9 boundary dofs [A(3), B(3), P(3)] (DOF_NAMES order)
+        iw, ip, ia = names.index(w), names.index(phi), names.index(ax)
+        self.A_bend = np.array([iw, ip])
+        self.B_bend = 3 + self.A_bend
+        self.A_ax, self.B_ax = ia, 3 + ia
+        self.P_bend = 6 + np.array([names.index(pw), names.index(pphi)])
+        self.P_ax = 6 + names.index(pax)
+        b = cell.boundary
+        self.K0_bb = cell.K0[b][:, b].toarray()
+        self.C_bb = cell.C[b][:, b].toarray()
+        self.contacts = np.arange(0, p.n_beam, stride)      # beam nodes under the vehicle
+        self.x = self.contacts * self.h
+
+    # ---------------------------------------------------------------- parts
+    def frequency_part(self, omega: NDArray) -> dict:
+        """Everything that depends on omega only (not on k), component-first arrays.
+
+        S_el (9, 9, B): the elements condensed onto the boundary dofs;
+        T (2, 4, C-1, B): interior contact displacements from the beam's end dofs;
+        Z (4, 4, B): the beam element's dynamic stiffness.
+        """
+        omega = np.atleast_1d(np.asarray(omega, float))
+        s = np.asarray(self.cell.scale(omega), complex).reshape(omega.shape)
+        p = self.p
+        w2 = omega**2
+
+        def Z(K, M):
+            return s * K[:, :, None] - w2 * M[:, :, None]
+
+        Zb = Z(self.Kb, self.Mb)
+        Ps, Qs, Rs, Sb = chains.sweep_every(Zb, p.n_beam, self.stride)
+        # stored index i <-> m = stride (i + 1) elements; contact c = stride q has a
+        # left part of c elements (index q - 1) and a right part of n - c (index Q - q - 1)
+        q = self.contacts[1:] // self.stride
+        Q = p.n_beam // self.stride
+        Rc, Qc = Rs[q - 1], Qs[q - 1]
+        Pr, Qr = Ps[Q - q - 1], Qs[Q - q - 1]
+        Rc = np.moveaxis(Rc, 0, 2); Qc = np.moveaxis(Qc, 0, 2)
+        Pr = np.moveaxis(Pr, 0, 2); Qr = np.moveaxis(Qr, 0, 2)
+        Xi = chains._inv(Rc + Pr)                        # (2, 2, C-1, B)
+        T = -np.concatenate([chains._mul(Xi, chains._T(Qc)), chains._mul(Xi, Qr)], 1)
+        Sa = chains.end_stiffness_c(Z(self.Ka, self.Ma), p.n_beam)
+        Spb = chains.end_stiffness_c(Z(self.Kpb, self.Mpb), p.n_pier)
+        Spa = chains.end_stiffness_c(Z(self.Kpa, self.Mpa), p.n_pier)
+        S = np.zeros((9, 9, len(omega)), complex)
+        bend = np.concatenate([self.A_bend, self.B_bend])
+        S[bend[:, None], bend[None, :]] += Sb
+        axd = np.array([self.A_ax, self.B_ax])
+        S[axd[:, None], axd[None, :]] += Sa
+        S[self.P_bend[:, None], self.P_bend[None, :]] += Spb[2:, 2:]   # base clamped
+        S[self.P_ax, self.P_ax] += Spa[1, 1]
+        return {"omega": omega, "S_el": S, "T": T, "Z": Zb}
+
+    def _solve(self, fp: dict, k0: NDArray, j: NDArray):
+        """Particular amplitudes U (2, B, J) and boundary corrections wb (9, B, J)."""
+        p, h, L = self.p, self.h, self.p.L
+        k0 = np.asarray(k0, float)
+        kj = k0[:, None] - 2 * np.pi * np.asarray(j)[None, :] / L      # (B, J)
+        Zb = fp["Z"][:, :, :, None]                                     # (4, 4, B, 1)
+        Z11, Z12, Z21, Z22 = Zb[:2, :2], Zb[:2, 2:], Zb[2:, :2], Zb[2:, 2:]
+        g = np.moveaxis(load_moments(kj, h, self.sign), -1, 0)          # (4, B, J)
+        e = np.exp(1j * kj * h)                                         # (B, J)
+        A = Z21 * e + (Z11 + Z22) + Z12 / e                             # (2, 2, B, J)
+        beta = g[:2] + e * g[2:]
+        Ai = chains._inv(A)
+        U = np.einsum("xy...,y...->x...", Ai, beta)                     # (2, B, J)
+        eL = np.exp(-1j * k0 * L)[:, None]                              # (B, 1)
+        rA = g[:2] - np.einsum("xy...,y...->x...", Z11 + Z12 / e, U)
+        rB = eL * (e * g[2:] - np.einsum("xy...,y...->x...", Z21 * e + Z22, U))
+        B_, J_ = kj.shape
+        r = np.zeros((9, B_, J_), complex)
+        r[self.A_bend] = rA
+        r[self.B_bend] = rB
+        ph = np.exp(1j * k0 * L)                                        # (B,)
+        Ksp = (self.K0_bb[:, :, None] + ph * self.C_bb[:, :, None]
+               + np.conj(ph) * self.C_bb.T[:, :, None])                 # (9, 9, B)
+        up = np.zeros((9, B_, J_), complex)
+        up[self.A_bend] = U
+        up[self.B_bend] = eL * U
+        r -= np.einsum("xyb,ybj->xbj", Ksp, up)
+        S = np.moveaxis(fp["S_el"] + Ksp, -1, 0)                        # (B, 9, 9)
+        wb = np.moveaxis(np.linalg.solve(S, np.moveaxis(r, 0, 1)), 1, 0)  # (9, B, J)
+        return kj, U, wb
+
+    def receptance(self, fp: dict, k0: NDArray, j: NDArray) -> NDArray:
+        """Transverse displacement at the contact nodes under e^{-ik_jx}, k_j = k0 - 2 pi j/L.
+
+        Parameters
+        ----------
+        fp : dict
+            :meth:`frequency_part` of the frequencies (length B).
+        k0 : array (B,)
+            Wavenumber of harmonic 0 at each frequency, rad/m.
+        j : array (J,)
+            Harmonic indices.
+
+        Returns
+        -------
+        array (B, C, J)
+            h(x_c, k_j, omega) at the contact nodes x_c (m per N/m of load).
+        """
+        kj, U, wb = self._solve(fp, k0, j)
+        ends = np.concatenate([self.A_bend, self.B_bend])
+        T0 = fp["T"][0]                                                 # (4, C-1, B)
+        out = np.empty((kj.shape[0], len(self.contacts), kj.shape[1]), complex)
+        out[:, 0] = U[0] + wb[self.A_bend[0]]
+        xc = self.x[1:]
+        out[:, 1:] = (np.exp(-1j * kj[:, None, :] * xc[None, :, None]) * U[0][:, None, :]
+                      + np.einsum("ecb,ebj->bcj", T0, wb[ends]))
+        return out
+
+    def accumulate(self, fp: dict, k0: NDArray, j: NDArray, weights: NDArray,
+                   load_phase: NDArray | None = None) -> NDArray:
+        """sum_b weights[b, c] load_phase[b, j] h(x_c, k_j(b), omega_b): (C, J).
+
+        The frequency integral of eq. 3 at the contact nodes without forming the
+        (B, C, J) array: every term is a (C x B) by (B x J) matrix product.
+        """
+        kj, U, wb = self._solve(fp, k0, j)
+        if load_phase is not None:
+            U = U * load_phase
+            wb = wb * load_phase
+        W = np.asarray(weights)                                         # (B, C)
+        L = self.p.L
+        xc = self.x
+        jj = np.asarray(j)
+        E0 = np.exp(-1j * np.asarray(k0, float)[:, None] * xc[None, :])  # (B, C)
+        out = ((W * E0).T @ U[0]) * np.exp(2j * np.pi * jj[None, :] * xc[:, None] / L)
+        out[0] += W[:, 0] @ wb[self.A_bend[0]]
+        ends = np.concatenate([self.A_bend, self.B_bend])
+        T0 = fp["T"][0]                                                 # (4, C-1, B)
+        for e, d in enumerate(ends):
+            out[1:] += (W[:, 1:] * T0[e].T).T @ wb[d]
+        return out
+
+    # ------------------------------------------------------------ reference
+    def load_vector(self, k: float) -> NDArray:
+        """Consistent nodal load of e^{-ikx} on the beam (all cell dofs), for checks."""
+        c = self.cell
+        _, w, phi, _, _ = _BEAM[c.plane]
+        f = np.zeros(c.ndof, complex)
+        g = load_moments(np.array([k]), self.h, self.sign)[0]
+        for e in range(self.p.n_beam):
+            ph = np.exp(-1j * k * e * self.h)
+            idx = [c.beam_dof(e, w), c.beam_dof(e, phi), c.beam_dof(e + 1, w), c.beam_dof(e + 1, phi)]
+            f[idx] += ph * g
+        return f
