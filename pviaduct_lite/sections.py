@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from scipy.special import zeta
+
 
 @dataclass(frozen=True)
 class Section:
@@ -25,7 +27,7 @@ class Section:
     I_p: float
 
 
-def rectangle_torsion_constant(a: float, b: float, terms: int = 50) -> float:
+def rectangle_torsion_constant(a: float, b: float) -> float:
     r"""Saint-Venant torsion constant of a solid a x b rectangle, m^4.
 
     Series solution of the Prandtl stress function (Timoshenko & Goodier 1970,
@@ -34,12 +36,23 @@ def rectangle_torsion_constant(a: float, b: float, terms: int = 50) -> float:
     .. math:: J = \frac{a b^3}{3}\left[1 - \frac{192}{\pi^5}\frac{b}{a}
               \sum_{n=1,3,5,\dots} \frac{1}{n^5}\tanh\frac{n\pi a}{2b}\right]
 
-    The series converges like n^-5; 50 odd terms give machine precision.
+    The sum is evaluated as sum 1/n^5 - sum (1 - tanh)/n^5: the first is exactly
+    (31/32) zeta(5) over odd n, the second decays like e^{-n pi a/b} and is
+    summed until its terms underflow, so J is exact to round-off.
     """
     if a <= 0 or b <= 0:
         raise ValueError("rectangle sides must be > 0")
     a, b = max(a, b), min(a, b)
-    s = sum(math.tanh(n * math.pi * a / (2 * b)) / n**5 for n in range(1, 2 * terms, 2))
+    tail, n = 0.0, 1
+    while True:
+        arg = n * math.pi * a / b
+        # 1 - tanh(arg/2) = 2 e^{-arg} / (1 + e^{-arg}), with arg/2 = n pi a / (2 b)
+        term = 2.0 * math.exp(-arg) / (1.0 + math.exp(-arg)) / n**5
+        tail += term
+        if term <= 1e-18 * tail or n > 10001:
+            break
+        n += 2
+    s = 31.0 / 32.0 * float(zeta(5.0)) - tail
     return a * b**3 / 3.0 * (1.0 - 192.0 / math.pi**5 * (b / a) * s)
 
 

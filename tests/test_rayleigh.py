@@ -1,0 +1,161 @@
+"""Rayleigh wave: speed, surface ellipse, paper's half-space and the pier-base motion."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from pviaduct_lite import rayleigh as R
+from pviaduct_lite.parameters import Parameters
+
+P = Parameters.paper()
+NUS = [0.0, 0.1, 0.25, 1 / 3, 0.4, 0.49]
+
+
+def speeds(nu, c_S=1.0):
+    return R.body_wave_speeds(1.0 * c_S**2, nu, 1.0)
+
+
+def cubic_root(g2):
+    """Root in (0, 1) of x^3 - 8x^2 + (24 - 16 g2) x - 16 (1 - g2) (x = xi^2), the
+    rationalized Rayleigh equation (squaring adds spurious roots, all outside (0, 1))."""
+    r = np.roots([1.0, -8.0, 24.0 - 16.0 * g2, -16.0 * (1.0 - g2)])
+    r = r[(np.abs(r.imag) < 1e-12) & (r.real > 0) & (r.real < 1)].real
+    assert len(r) == 1
+    return math.sqrt(r[0])
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_rayleigh_root(nu):
+    c_S, c_P = speeds(nu)
+    assert_allclose(c_P / c_S, math.sqrt(2 * (1 - nu) / (1 - 2 * nu)), rtol=1e-15)
+    g2 = (c_S / c_P) ** 2
+    xi = R.rayleigh_speed(c_S, c_P) / c_S
+    assert 0 < xi < 1
+    # R(xi) is O(1) near the root with slope O(1): a root to 1e-15 leaves |R| ~ 1e-15
+    assert abs(R.rayleigh_function(xi, g2)) < 1e-12
+    # np.roots (companion-matrix eigenvalues) is accurate to ~1e-15 for this simple root
+    assert_allclose(xi, cubic_root(g2), rtol=1e-12)
+
+
+def test_rayleigh_speed_nu_quarter_closed_form():
+    # nu = 1/4 (lambda = mu): xi^2 = 2 - 2/sqrt(3) (Rayleigh 1885), and Graff's 0.9194
+    c_S, c_P = speeds(0.25)
+    xi = R.rayleigh_speed(c_S, c_P) / c_S
+    assert_allclose(xi, math.sqrt(2 - 2 / math.sqrt(3)), rtol=1e-14)
+    assert_allclose(xi, 0.9194, rtol=0, atol=5e-5)          # 4 digits as published
+
+
+def test_rayleigh_speed_is_homogeneous():
+    # c_R scales with c_S at fixed nu (dimensional analysis); root finding to ~1e-15
+    c_S, c_P = speeds(0.4)
+    assert_allclose(R.rayleigh_speed(70.0 * c_S, 70.0 * c_P), 70.0 * R.rayleigh_speed(c_S, c_P),
+                    rtol=1e-13)
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_viktorov_approximation(nu):
+    # the fit (0.87 + 1.12 nu)/(1 + nu) is worst at nu = 0 (-0.46 %) on [0, 0.5):
+    # 0.5 % is its honest bound
+    c_S, c_P = speeds(nu)
+    assert_allclose(R.viktorov_speed(c_S, nu), R.rayleigh_speed(c_S, c_P), rtol=5e-3)
+
+
+def test_viktorov_bound_is_tight_at_nu_zero():
+    # ... and not a loose bound: at nu = 0 the error exceeds 0.4 %
+    c_S, c_P = speeds(0.0)
+    assert abs(R.viktorov_speed(c_S, 0.0) / R.rayleigh_speed(c_S, c_P) - 1) > 4e-3
+
+
+@pytest.mark.parametrize("nu", NUS)
+def test_surface_ratio_matches_potentials(nu):
+    c_S, c_P = speeds(nu)
+    c_R = R.rayleigh_speed(c_S, c_P)
+    r = R.surface_motion_from_potentials(c_R, c_S, c_P)
+    chi = R.surface_ratio(c_R, c_S, c_P)
+    # null vector of a well-conditioned 2 x 2 system: round-off ~1e-15
+    assert abs(r.real) < 1e-10
+    assert_allclose(r.imag, chi, rtol=1e-10)
+    # H/V of a Rayleigh wave is below 1 and decreases with nu
+    assert 0.5 < chi < 0.8
+
+
+def test_surface_ratio_from_closed_form():
+    # nu = 1/4 (g2 = 1/3): xi^2 = 2 - 2/sqrt(3) gives chi = (2 - xi^2)/(2 sqrt(1 - xi^2/3))
+    # = 0.68125004 in closed form; root and formula to round-off -> 1e-13
+    x2 = 2 - 2 / math.sqrt(3)
+    exact = (2 - x2) / (2 * math.sqrt(1 - x2 / 3))
+    c_S, c_P = speeds(0.25)
+    assert_allclose(R.surface_ratio(R.rayleigh_speed(c_S, c_P), c_S, c_P), exact, rtol=1e-13)
+    # the quoted H/V = 0.6812 (from Graff's xi = 0.9194) is truncated, not rounded, at the
+    # 4th digit (0.68125...): one unit of that digit is the honest tolerance
+    xi = 0.9194
+    hv = (2 - xi**2) / (2 * math.sqrt(1 - xi**2 / 3))
+    assert_allclose(exact, 0.6812, rtol=0, atol=1e-4)
+    # 0.9194 is xi rounded to 4 digits (<= 5e-5); |d chi/d xi| ~ 0.8 -> chi moves by <= 4e-5
+    assert_allclose(hv, exact, rtol=0, atol=5e-5)
+
+
+def test_paper_half_space():
+    w = R.rayleigh_wave(P)
+    assert_allclose(w.c_S, math.sqrt(1e7 / 2000), rtol=1e-15)        # same operation, exact
+    assert_allclose(w.c_P / w.c_S, math.sqrt(6.0), rtol=1e-15)       # sqrt(2 (0.6)/0.2)
+    assert_allclose(w.xi, cubic_root(1 / 6), rtol=1e-12)
+    assert_allclose(w.c_R, w.xi * w.c_S, rtol=1e-15)
+    x2 = w.xi**2
+    assert_allclose(w.chi_R, (2 - x2) / (2 * math.sqrt(1 - x2 / 6)), rtol=1e-14)
+    # k_s = (omega_s/c_R) cos(theta_s) with the defaults (3 Hz, 30 deg)
+    assert_allclose(R.seismic_wavenumber(P), 2 * math.pi * 3 / w.c_R * math.cos(math.pi / 6), rtol=1e-14)
+
+
+def test_body_wave_speed_errors():
+    for args in ((0.0, 0.3, 1.0), (1.0, 0.5, 1.0), (1.0, 0.3, -1.0)):
+        with pytest.raises(ValueError):
+            R.body_wave_speeds(*args)
+
+
+@pytest.mark.parametrize("theta", [0.0, 30.0, 72.0, 90.0, 135.0])
+def test_base_motion(theta):
+    q = P.replace(theta_s=theta)
+    w = R.rayleigh_wave(q)
+    chi = (2 - w.xi**2) / (2 * math.sqrt(1 - w.xi**2 / 6))     # independent of surface_ratio
+    th = math.radians(theta)
+    G = q.Gamma_a
+    # rounding of cos/sin and of chi only: 1e-14 relative to Gamma_a
+    assert_allclose(R.base_motion(q, "in"), [1j * chi * G * math.cos(th), G, 0.0], rtol=0, atol=1e-14 * G)
+    assert_allclose(R.base_motion(q, "out"), [1j * chi * G * math.sin(th), 0.0, 0.0], rtol=0, atol=1e-14 * G)
+    # the omega argument does not change the amplitudes (non-dispersive half-space)
+    assert_allclose(R.base_motion(q, "in", omega=7.0), R.base_motion(q, "in"), rtol=0)
+
+
+def test_theta_90_no_in_plane_horizontal():
+    u = R.base_motion(P.replace(theta_s=90.0), "in")
+    assert abs(u[0]) < 1e-16 * P.Gamma_a * 10        # cos(pi/2) = 6e-17
+    assert_allclose(abs(R.base_motion(P.replace(theta_s=90.0), "out")[0]), R.rayleigh_wave(P).chi_R * P.Gamma_a,
+                    rtol=1e-15)
+
+
+def test_retrograde_ellipse():
+    """Re[(u_x, u_z) e^{i w t}] with the wave going +x: at the top of the ellipse the
+    particle moves backwards (u_x velocity < 0), i.e. retrograde."""
+    q = P.replace(theta_s=0.0)
+    ux, uz, _ = R.base_motion(q, "in")
+    w = q.omega_s
+    t = np.linspace(0, 2 * np.pi / w, 20001)
+    x = np.real(ux * np.exp(1j * w * t))
+    z = np.real(uz * np.exp(1j * w * t))
+    i = np.argmax(z)
+    vx = np.gradient(x, t)[i]
+    assert vx < 0
+    # the ellipse's semi-axes are chi Gamma (horizontal) and Gamma (vertical); the grid
+    # samples the period finely (dt w = 3e-4) so the extremes are found to ~1e-8
+    assert_allclose([x.max(), z.max()], [R.rayleigh_wave(q).chi_R * q.Gamma_a, q.Gamma_a], rtol=1e-7)
+    # counter-clockwise in the (x, z) plane seen with z up: x z' - z x' > 0 throughout
+    L = x * np.gradient(z, t) - z * np.gradient(x, t)
+    assert np.all(L[1:-1] > 0)
+
+
+def test_base_motion_bad_plane():
+    with pytest.raises(ValueError):
+        R.base_motion(P, "up")
