@@ -153,9 +153,10 @@ class Cell:
         return np.asarray(self.modulus(omega)) / self.E_ref
 
     def spring_stiffness(self, k: float) -> sp.csr_matrix:
-        """Floquet-reduced spring stiffness K0 + e^{ikL} C + e^{-ikL} C^T (complex)."""
+        """Floquet-reduced spring stiffness K0 + e^{ikL} C + e^{-ikL} C^T (complex;
+        k may be complex, e.g. on a shifted frequency line)."""
         ph = np.exp(1j * k * self.params.L)
-        return (self.K0 + ph * self.C + np.conj(ph) * self.C.T).tocsr()
+        return (self.K0 + ph * self.C + (1.0 / ph) * self.C.T).tocsr()
 
     def stiffness(self, k: float, E: float | complex | None = None) -> sp.csr_matrix:
         """Floquet-reduced stiffness K(k) with modulus E (default E_ref)."""

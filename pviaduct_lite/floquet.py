@@ -115,7 +115,7 @@ class FloquetSolver:
         Kb, K0b, Cb, CTb, Mb = self.bands
         s = complex(self.cell.scale(omega))
         ph = np.exp(1j * k * self.L)
-        return s * Kb + K0b + ph * Cb + np.conj(ph) * CTb - omega**2 * Mb
+        return s * Kb + K0b + ph * Cb + (1.0 / ph) * CTb - omega**2 * Mb
 
     def factor(self, omega: float, k: float) -> tuple[NDArray, NDArray]:
         """Banded LU of D(omega, k); raises LinAlgError on an exactly singular pivot."""

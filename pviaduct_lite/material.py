@@ -56,9 +56,10 @@ def cole_cole(omega: ArrayLike, E_inf: float, beta: float, alpha: float,
         raise ValueError(f"alpha = {alpha} is outside the allowed range 0 < alpha <= 1")
     if not (E_inf > 0 and eta > 0):
         raise ValueError("E_inf and eta must be > 0")
-    w = np.asarray(omega, dtype=float)
-    # (i w eta)^alpha on the principal branch: |w eta|^alpha exp(i sign(w) pi alpha / 2)
-    z = np.abs(w * eta) ** alpha * np.exp(1j * np.sign(w) * np.pi * alpha / 2)
+    w = np.asarray(omega)
+    # (i w eta)^alpha on the principal branch: for real w, |w eta|^alpha e^{i sign(w) pi alpha/2};
+    # complex w (a shifted integration line, Im w < 0) stays on the same branch
+    z = np.power(1j * w * eta + 0j, alpha)
     return E_inf * (1.0 - (1.0 - beta) / (1.0 + z))
 
 
@@ -72,7 +73,7 @@ def elastic(E: float) -> Modulus:
 def kelvin_voigt(E: float, c: float) -> Modulus:
     """Kelvin-Voigt modulus E (1 + i omega c), c the retardation time in s."""
     def modulus(omega: ArrayLike) -> NDArray[np.complex128]:
-        return E * (1.0 + 1j * np.asarray(omega, dtype=float) * c)
+        return E * (1.0 + 1j * np.asarray(omega) * c)
     return modulus
 
 

@@ -39,7 +39,7 @@ def load_moments(k: NDArray, h: float, sign: float) -> NDArray:
     24-point Gauss-Legendre: exact to round-off for |k h| < 8 (the integrand is a
     cubic times e^{-iks}); callers keep |k h| below that.
     """
-    k = np.asarray(k, float)
+    k = np.asarray(k)
     if np.any(np.abs(k) * h > 8):
         raise ValueError(f"|k h| = {np.abs(k).max() * h:.3g} > 8: the load wavelength is "
                          "shorter than the beam elements resolve")
@@ -53,6 +53,10 @@ def load_moments(k: NDArray, h: float, sign: float) -> NDArray:
 class MovingLoadCell:
     """Vectorised receptance of the cell's beam to e^{-ikx} loads (see module doc).
 
+    Where the 2x2 particular-solution matrix A(k, omega) is singular to within
+    ``singular_tol`` (|det A| < tol max|A|^2) that pair is solved by the banded
+    FE solver instead, so the result is exact everywhere.
+
     Parameters
     ----------
     cell : Cell
@@ -60,6 +64,8 @@ class MovingLoadCell:
     stride : int
         Contact nodes are beam nodes 0, stride, 2 stride, ... < n_beam.
     """
+
+    singular_tol = 1e-10
 
     def __init__(self, cell: Cell, stride: int = 2) -> None:
         p = cell.params
@@ -94,6 +100,7 @@ class MovingLoadCell:
         self.C_bb = cell.C[b][:, b].toarray()
         self.contacts = np.arange(0, p.n_beam, stride)      # beam nodes under the vehicle
         self.x = self.contacts * self.h
+        self._direct_solver = None
 
     # ---------------------------------------------------------------- parts
     def frequency_part(self, omega: NDArray) -> dict:
@@ -103,7 +110,7 @@ class MovingLoadCell:
         T (2, 4, C-1, B): interior contact displacements from the beam's end dofs;
         Z (4, 4, B): the beam element's dynamic stiffness.
         """
-        omega = np.atleast_1d(np.asarray(omega, float))
+        omega = np.atleast_1d(np.asarray(omega))
         s = np.asarray(self.cell.scale(omega), complex).reshape(omega.shape)
         p = self.p
         w2 = omega**2
@@ -138,7 +145,7 @@ class MovingLoadCell:
     def _solve(self, fp: dict, k0: NDArray, j: NDArray):
         """Particular amplitudes U (2, B, J) and boundary corrections wb (9, B, J)."""
         p, h, L = self.p, self.h, self.p.L
-        k0 = np.asarray(k0, float)
+        k0 = np.asarray(k0)
         kj = k0[:, None] - 2 * np.pi * np.asarray(j)[None, :] / L      # (B, J)
         Zb = fp["Z"][:, :, :, None]                                     # (4, 4, B, 1)
         Z11, Z12, Z21, Z22 = Zb[:2, :2], Zb[:2, 2:], Zb[2:, :2], Zb[2:, 2:]
@@ -146,8 +153,16 @@ class MovingLoadCell:
         e = np.exp(1j * kj * h)                                         # (B, J)
         A = Z21 * e + (Z11 + Z22) + Z12 / e                             # (2, 2, B, J)
         beta = g[:2] + e * g[2:]
+        # the infinite uniform beam has no response to e^{-ikx} where e^{-ikx} is
+        # one of its free waves (exactly: k = 0 at omega = 0, a uniform static load
+        # on an unsupported beam); such (omega, k) are solved directly instead
+        det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+        size = np.max(np.abs(A), axis=(0, 1)) ** 2
+        bad = np.abs(det) < self.singular_tol * size                     # (B, J)
+        A = np.where(bad, np.eye(2)[:, :, None, None], A)
         Ai = chains._inv(A)
         U = np.einsum("xy...,y...->x...", Ai, beta)                     # (2, B, J)
+        U[:, bad] = 0.0
         eL = np.exp(-1j * k0 * L)[:, None]                              # (B, 1)
         rA = g[:2] - np.einsum("xy...,y...->x...", Z11 + Z12 / e, U)
         rB = eL * (e * g[2:] - np.einsum("xy...,y...->x...", Z21 * e + Z22, U))
@@ -157,14 +172,25 @@ class MovingLoadCell:
         r[self.B_bend] = rB
         ph = np.exp(1j * k0 * L)                                        # (B,)
         Ksp = (self.K0_bb[:, :, None] + ph * self.C_bb[:, :, None]
-               + np.conj(ph) * self.C_bb.T[:, :, None])                 # (9, 9, B)
+               + (1.0 / ph) * self.C_bb.T[:, :, None])                  # (9, 9, B)
         up = np.zeros((9, B_, J_), complex)
         up[self.A_bend] = U
         up[self.B_bend] = eL * U
         r -= np.einsum("xyb,ybj->xbj", Ksp, up)
         S = np.moveaxis(fp["S_el"] + Ksp, -1, 0)                        # (B, 9, 9)
         wb = np.moveaxis(np.linalg.solve(S, np.moveaxis(r, 0, 1)), 1, 0)  # (9, B, J)
-        return kj, U, wb
+        wb[:, bad] = 0.0
+        return kj, U, wb, bad
+
+    def direct(self, omega: float, k: float) -> NDArray:
+        """Transverse displacement at the contact nodes by the banded FE solve (reference)."""
+        from .cell import TRANSVERSE
+        from .floquet import FloquetSolver
+
+        if self._direct_solver is None:
+            self._direct_solver = FloquetSolver(self.cell)
+        u = self._direct_solver.solve(omega, k, self.load_vector(k))
+        return u[self.cell.beam_dof(self.contacts, TRANSVERSE[self.cell.plane])]
 
     def receptance(self, fp: dict, k0: NDArray, j: NDArray) -> NDArray:
         """Transverse displacement at the contact nodes under e^{-ik_jx}, k_j = k0 - 2 pi j/L.
@@ -183,7 +209,7 @@ class MovingLoadCell:
         array (B, C, J)
             h(x_c, k_j, omega) at the contact nodes x_c (m per N/m of load).
         """
-        kj, U, wb = self._solve(fp, k0, j)
+        kj, U, wb, bad = self._solve(fp, k0, j)
         ends = np.concatenate([self.A_bend, self.B_bend])
         T0 = fp["T"][0]                                                 # (4, C-1, B)
         out = np.empty((kj.shape[0], len(self.contacts), kj.shape[1]), complex)
@@ -191,6 +217,8 @@ class MovingLoadCell:
         xc = self.x[1:]
         out[:, 1:] = (np.exp(-1j * kj[:, None, :] * xc[None, :, None]) * U[0][:, None, :]
                       + np.einsum("ecb,ebj->bcj", T0, wb[ends]))
+        for b, i in zip(*np.nonzero(bad)):
+            out[b, :, i] = self.direct(fp["omega"][b], kj[b, i])
         return out
 
     def accumulate(self, fp: dict, k0: NDArray, j: NDArray, weights: NDArray,
@@ -200,7 +228,7 @@ class MovingLoadCell:
         The frequency integral of eq. 3 at the contact nodes without forming the
         (B, C, J) array: every term is a (C x B) by (B x J) matrix product.
         """
-        kj, U, wb = self._solve(fp, k0, j)
+        kj, U, wb, bad = self._solve(fp, k0, j)
         if load_phase is not None:
             U = U * load_phase
             wb = wb * load_phase
@@ -208,13 +236,16 @@ class MovingLoadCell:
         L = self.p.L
         xc = self.x
         jj = np.asarray(j)
-        E0 = np.exp(-1j * np.asarray(k0, float)[:, None] * xc[None, :])  # (B, C)
+        E0 = np.exp(-1j * np.asarray(k0)[:, None] * xc[None, :])      # (B, C)
         out = ((W * E0).T @ U[0]) * np.exp(2j * np.pi * jj[None, :] * xc[:, None] / L)
         out[0] += W[:, 0] @ wb[self.A_bend[0]]
         ends = np.concatenate([self.A_bend, self.B_bend])
         T0 = fp["T"][0]                                                 # (4, C-1, B)
         for e, d in enumerate(ends):
             out[1:] += (W[:, 1:] * T0[e].T).T @ wb[d]
+        for b, i in zip(*np.nonzero(bad)):
+            lp = 1.0 if load_phase is None else load_phase[b, i]
+            out[:, i] += W[b] * lp * self.direct(fp["omega"][b], kj[b, i])
         return out
 
     # ------------------------------------------------------------ reference

@@ -141,9 +141,6 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
     check_plane(plane)
     if eps < 0:
         raise ValueError(f"eps = {eps} must be >= 0 (1/s)")
-    if eps > 0:
-        raise NotImplementedError("the exponential window needs complex frequencies; "
-                                  "not available yet")
     grid = sampling(p)
     j = np.atleast_1d(np.asarray(harmonics, int))
     mlc = cell_solver or MovingLoadCell(build_cell(p, plane, modulus), stride=p.dt_elements)
@@ -154,11 +151,12 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
     scale = grid.d_omega / (2 * np.pi * p.v)
     for s0 in range(0, len(omega), batch):
         w = omega[s0:s0 + batch]
-        fp = mlc.frequency_part(w)
-        k0 = (w - psi_dot) / p.v
+        we = w - 1j * eps if eps else w            # the integration line
+        fp = mlc.frequency_part(we)
+        k0 = (we - psi_dot) / p.v
         kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
         phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
-        W = scale * np.exp(1j * np.outer(w, t))
+        W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
         acc += mlc.accumulate(fp, k0, j, W, phase)
     return ContactResponse(x=x, t=t, j=j, chi=acc, psi_dot=psi_dot, v=p.v, L=p.L)
 
@@ -188,8 +186,6 @@ def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: flo
         k0 = (w - psi_dot) / p.v
         kj = k0 - 2 * np.pi * harmonic / p.L
         H = mlc.receptance(fp, k0, np.array([harmonic]))[:, node, 0]   # (B,)
-        if node == 0 and False:
-            pass
         H = H * np.exp(1j * (kj - k_s) * p.xi0) * np.exp(-1j * k0 * n * p.L)
         acc += scale * (np.exp(1j * np.outer(t, w)) @ H)
     return acc
