@@ -50,6 +50,26 @@ def load_moments(k: NDArray, h: float, sign: float) -> NDArray:
     return 0.5 * h * np.einsum("...g,g,gi->...i", e, wg, N)
 
 
+def load_moments_harmonics(k0: NDArray, j: NDArray, L: float, h: float, sign: float) -> NDArray:
+    """:func:`load_moments` for k_j = k0 - 2 pi j / L, as (4, B, J) matrix products.
+
+    e^{-i k_j s} = e^{-i k0 s} e^{2 pi i j s / L} separates, so the Gauss sum is a
+    (B x 24) by (24 x J) product per shape function instead of B J 24 exponentials.
+    """
+    k0 = np.asarray(k0)
+    jj = np.asarray(j)
+    kmax = np.max(np.abs(k0)) + 2 * np.pi * np.max(np.abs(jj)) / L
+    if kmax * h > 8:
+        raise ValueError(f"|k h| up to {kmax * h:.3g} > 8: the load wavelength is shorter "
+                         "than the beam elements resolve")
+    xg, wg = _GAUSS
+    s = 0.5 * h * (xg + 1)
+    N, _, _ = elements.hermite(s, h, sign)                 # (24, 4)
+    left = np.exp(-1j * np.outer(k0, s))                    # (B, 24)
+    right = np.exp(2j * np.pi * np.outer(s, jj) / L)        # (24, J)
+    return np.stack([(left * (0.5 * h * wg * N[:, i])) @ right for i in range(4)])
+
+
 class MovingLoadCell:
     """Vectorised receptance of the cell's beam to e^{-ikx} loads (see module doc).
 
@@ -130,6 +150,9 @@ class MovingLoadCell:
         Pr = np.moveaxis(Pr, 0, 2); Qr = np.moveaxis(Qr, 0, 2)
         Xi = chains._inv(Rc + Pr)                        # (2, 2, C-1, B)
         T = -np.concatenate([chains._mul(Xi, chains._T(Qc)), chains._mul(Xi, Qr)], 1)
+        # far from the ends, evanescent shapes decay below 1e-300: flush them to zero,
+        # since subnormal numbers slow every later matrix product by ~100x
+        T[np.abs(T) < 1e-200] = 0.0
         Sa = chains.end_stiffness_c(Z(self.Ka, self.Ma), p.n_beam)
         Spb = chains.end_stiffness_c(Z(self.Kpb, self.Mpb), p.n_pier)
         Spa = chains.end_stiffness_c(Z(self.Kpa, self.Mpa), p.n_pier)
@@ -149,7 +172,7 @@ class MovingLoadCell:
         kj = k0[:, None] - 2 * np.pi * np.asarray(j)[None, :] / L      # (B, J)
         Zb = fp["Z"][:, :, :, None]                                     # (4, 4, B, 1)
         Z11, Z12, Z21, Z22 = Zb[:2, :2], Zb[:2, 2:], Zb[2:, :2], Zb[2:, 2:]
-        g = np.moveaxis(load_moments(kj, h, self.sign), -1, 0)          # (4, B, J)
+        g = load_moments_harmonics(k0, j, L, h, self.sign)              # (4, B, J)
         e = np.exp(1j * kj * h)                                         # (B, J)
         A = Z21 * e + (Z11 + Z22) + Z12 / e                             # (2, 2, B, J)
         beta = g[:2] + e * g[2:]
@@ -157,15 +180,20 @@ class MovingLoadCell:
         # one of its free waves (exactly: k = 0 at omega = 0, a uniform static load
         # on an unsupported beam); such (omega, k) are solved directly instead
         det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-        size = np.max(np.abs(A), axis=(0, 1)) ** 2
-        bad = np.abs(det) < self.singular_tol * size                     # (B, J)
-        A = np.where(bad, np.eye(2)[:, :, None, None], A)
-        Ai = chains._inv(A)
-        U = np.einsum("xy...,y...->x...", Ai, beta)                     # (2, B, J)
+        size = np.abs(A[0, 0] * A[1, 1]) + np.abs(A[0, 1] * A[1, 0])
+        bad = np.abs(det) <= self.singular_tol * size                    # (B, J)
+        if bad.any():
+            det = np.where(bad, 1.0, det)
+        # U = A^{-1} beta, the 2x2 inverse written out
+        U = np.stack([A[1, 1] * beta[0] - A[0, 1] * beta[1],
+                      A[0, 0] * beta[1] - A[1, 0] * beta[0]]) / det
         U[:, bad] = 0.0
         eL = np.exp(-1j * k0 * L)[:, None]                              # (B, 1)
-        rA = g[:2] - np.einsum("xy...,y...->x...", Z11 + Z12 / e, U)
-        rB = eL * (e * g[2:] - np.einsum("xy...,y...->x...", Z21 * e + Z22, U))
+        def mv(M, u):   # (2, 2, ...) @ (2, ...)
+            return np.stack([M[0, 0] * u[0] + M[0, 1] * u[1], M[1, 0] * u[0] + M[1, 1] * u[1]])
+
+        rA = g[:2] - mv(Z11 + Z12 / e, U)
+        rB = eL * (e * g[2:] - mv(Z21 * e + Z22, U))
         B_, J_ = kj.shape
         r = np.zeros((9, B_, J_), complex)
         r[self.A_bend] = rA

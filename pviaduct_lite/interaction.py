@@ -1,0 +1,140 @@
+"""Vehicle-viaduct interaction: moving mass and moving mass-spring system (eqs. 4-11).
+
+All quantities of the seismic family carry e^{i psi' t} and are Fourier series
+in Omega_k = 2 pi k v / L along the path (the contact point crosses one span per
+T = L/v); omega_k = Omega_k + psi' is the frequency of harmonic k as the
+vehicle feels it.  With f_k the force on the viaduct (positive along +z
+in-plane, +y out-of-plane), the contact displacement is
+
+    w_k = s_k + sum_j c[j, k] f_j        (eq. 7, 11)
+
+with s_k the seismic contact displacement and c[j, k] the k-th coefficient of
+the contact response to the unit load component j (:mod:`pviaduct_lite.unit_loads`).
+A linearised contact spring k_c (default rigid) adds z_k = w_k + f_k / k_c for
+the body in contact.  Newton's law, accelerations being total time
+derivatives along the path (d^2/dt^2 -> -omega_k^2):
+
+moving mass (eqs. 4, 8):   f_k - M omega_k^2 z_k = 0
+MSS (eqs. 5, 6, 9, 10):    f_k - g_k - M_w omega_k^2 z_k = 0,
+                           g_k (1 - M_v omega_k^2 C_k) - M_v omega_k^2 z_k = 0,
+
+g_k the spring force on the lower mass and C_k = 1/k_I + 1/(k_II + i eta_v omega_k)
+the suspension compliance (lower spring in series with the upper spring and its
+parallel damper).  The paper's eq. 10 writes (Omega_j + psi')^2 where its own
+index is k: the derivation gives omega_k = Omega_k + psi' (the typo is fixed
+here).  An external force on the bodies (the weight) enters the right-hand side.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .parameters import Parameters
+
+
+class InteractionError(np.linalg.LinAlgError):
+    """The truncated interaction system is singular or too ill-conditioned."""
+
+
+def harmonics_for(n_harmonics: int, n_samples: int) -> NDArray:
+    """Harmonic indices j used with ``n_samples`` contact samples per span.
+
+    |j| <= N while 2N + 1 <= n_samples; N = n_samples/2 (the paper: N = 30 with
+    60 samples) uses the n_samples harmonics -N..N-1 a DFT of n_samples samples
+    resolves (the Nyquist harmonic once).  Larger N is an error.
+    """
+    N = int(n_harmonics)
+    if N < 0:
+        raise ValueError(f"n_harmonics = {N} must be >= 0")
+    if 2 * N + 1 <= n_samples:
+        return np.arange(-N, N + 1)
+    if 2 * N == n_samples:
+        return np.arange(-N, N)
+    raise ValueError(
+        f"n_harmonics = {N} is larger than the {n_samples} contact samples per span allow "
+        f"(N <= {n_samples // 2}); sample more often (smaller dt_elements) or lower N")
+
+
+@dataclass
+class Interaction:
+    """Solution of one vehicle model in one plane (SI units)."""
+
+    model: str
+    j: NDArray            # harmonics
+    f_hat: NDArray        # force coefficients on the viaduct, N
+    g_hat: NDArray | None  # MSS spring force on the lower mass, N
+    omega_k: NDArray      # Omega_k + psi', rad/s
+    condition: float      # 2-norm condition number of the solved system
+
+
+def suspension_compliance(p: Parameters, omega: NDArray) -> NDArray:
+    """C(omega) = 1/k_I + 1/(k_II + i eta_v omega), m/N (MODEL.md)."""
+    return 1.0 / p.k_I + 1.0 / (p.k_II + 1j * p.eta_v * np.asarray(omega))
+
+
+def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDArray,
+                      omega_k: NDArray, gravity: float = 0.0,
+                      max_condition: float = 1e12) -> Interaction:
+    """Solve the truncated interaction system for the force coefficients.
+
+    Parameters
+    ----------
+    p : Parameters
+        Vehicle data (M_v, M_w, k_I, k_II, eta_v, k_c).
+    model : {'mass', 'mss'}
+    j : array (J,)
+        Harmonic indices (k runs over the same set).
+    c : array (J, J)
+        c[j, k]: coefficient k of the contact response to unit component j, m/N.
+    s : array (J,)
+        Coefficients of the seismic contact displacement, m (zeros for the weight family).
+    omega_k : array (J,)
+        Omega_k + psi', rad/s.
+    gravity : float
+        Acceleration of gravity along the plane's transverse axis, m/s^2 (-g
+        in-plane for the weight family, else 0): each body carries a constant
+        force (its mass) x gravity, harmonic k = 0.
+    max_condition : float
+        Larger condition numbers raise :class:`InteractionError`.
+
+    Notes
+    -----
+    moving mass, M z'' = -f + M a_g:           f - M w2 R f = M w2 s + M a_g d_k0
+    MSS, lower  M_w z_w'' = g - f + M_w a_g:   f - g - M_w w2 R f = M_w w2 s + M_w a_g d_k0
+         upper  M_v z_v'' = -g + M_v a_g, z_v - z_w = C g:
+                g (1 - M_v w2 C) - M_v w2 R f = M_v w2 s + M_v a_g d_k0
+    with z = s + R f, R = c^T + I / k_c and w2 = omega_k^2.
+    """
+    j = np.asarray(j)
+    J = len(j)
+    w2 = np.asarray(omega_k) ** 2
+    comp = 0.0 if not np.isfinite(p.k_c) else 1.0 / p.k_c
+    R = np.asarray(c).T + comp * np.eye(J)
+    d0 = (j == 0).astype(float)
+    s = np.asarray(s, complex)
+    if model == "mass":
+        A = np.eye(J) - p.M * w2[:, None] * R
+        rhs = p.M * w2 * s + p.M * gravity * d0
+    elif model == "mss":
+        Cs = suspension_compliance(p, omega_k)
+        Mw, Mv = p.M_w, p.M_v
+        I = np.eye(J)
+        A = np.block([[I - Mw * w2[:, None] * R, -I],
+                      [-Mv * w2[:, None] * R, np.diag(1 - Mv * w2 * Cs)]])
+        rhs = np.concatenate([Mw * w2 * s + Mw * gravity * d0,
+                              Mv * w2 * s + Mv * gravity * d0])
+    else:
+        raise ValueError(f"model = {model!r}; use 'mass' or 'mss'")
+    cond = float(np.linalg.cond(A))
+    if not np.isfinite(cond) or cond > max_condition:
+        raise InteractionError(
+            f"the {model} interaction system is singular (condition number {cond:.3g} > "
+            f"{max_condition:g}): a harmonic omega_k = Omega_k + psi' sits on a resonance of "
+            "the vehicle on the viaduct; change v or f_s")
+    x = np.linalg.solve(A, rhs)
+    if model == "mass":
+        return Interaction("mass", j, x, None, np.asarray(omega_k), cond)
+    return Interaction("mss", j, x[:J], x[J:], np.asarray(omega_k), cond)
