@@ -8,6 +8,7 @@ parts:
       - file: notebooks/02_elements
       - file: notebooks/03_cell_floquet
       - file: notebooks/04_seismic
+      - file: notebooks/05_moving_loads
   - caption: Reference
     chapters:
       - file: book/reproduce

@@ -50,7 +50,7 @@ class PlaneResult:
     cell_response: CellResponse | None = None
 
 
-def _fourier_samples(values: NDArray, t: NDArray, psi_dot: float, v: float, L: float,
+def fourier_samples(values: NDArray, t: NDArray, psi_dot: float, v: float, L: float,
                      j: NDArray) -> NDArray:
     """Coefficients a_k (k in j) with values(t) = e^{i psi' t} sum_k a_k e^{i Omega_k t}."""
     n = len(t)
@@ -95,11 +95,19 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     j = harmonics_for(p.n_harmonics, n_s)
     if contact is None:
         contact = contact_response(p, plane, j, psi, k_s, modulus, eps=eps, cell_solver=mlc)
+    elif not np.array_equal(contact.j, j):
+        # a superset computed once (e.g. for a study in N): keep the harmonics used
+        pos = {jj: i for i, jj in enumerate(contact.j)}
+        if any(jj not in pos for jj in j):
+            raise ValueError("the given contact responses lack some of the harmonics j")
+        idx = [pos[jj] for jj in j]
+        contact = ContactResponse(x=contact.x, t=contact.t, j=j, chi=contact.chi[:, idx],
+                                  psi_dot=contact.psi_dot, v=contact.v, L=contact.L)
     x, t = contact.x, contact.t
     cr = seismic_response(p, plane, modulus=modulus)
     us = cr.beam_local(x, TRANSVERSE[plane]) * np.exp(1j * p.omega_s * t)
-    s_hat = _fourier_samples(us, t, psi, p.v, p.L, j)
-    c = np.stack([_fourier_samples(contact.chi[:, i], t, psi, p.v, p.L, j)
+    s_hat = fourier_samples(us, t, psi, p.v, p.L, j)
+    c = np.stack([fourier_samples(contact.chi[:, i], t, psi, p.v, p.L, j)
                   for i in range(len(j))])                    # c[j, k]
     omega_k = 2 * np.pi * j * p.v / p.L + psi
     out = PlaneResult(plane=plane, x=x, t=t, psi_dot=psi, k_s=k_s, seismic=us,
@@ -111,7 +119,7 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
                                     us + induced, induced)
     if p.include_weight and plane == "in":
         c0 = contact_response(p, plane, j, 0.0, 0.0, modulus, eps=eps, cell_solver=mlc)
-        cw = np.stack([_fourier_samples(c0.chi[:, i], t, 0.0, p.v, p.L, j)
+        cw = np.stack([fourier_samples(c0.chi[:, i], t, 0.0, p.v, p.L, j)
                        for i in range(len(j))])
         for m in models:
             it = solve_interaction(p, m, j, cw, np.zeros(len(j)), 2 * np.pi * j * p.v / p.L,
