@@ -9,6 +9,8 @@ parts:
       - file: notebooks/03_cell_floquet
       - file: notebooks/04_seismic
       - file: notebooks/05_moving_loads
+      - file: notebooks/06_interaction
+      - file: notebooks/07_example
   - caption: Reference
     chapters:
       - file: book/reproduce

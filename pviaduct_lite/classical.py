@@ -455,10 +455,25 @@ def _integrate(A_of_t, b_of_t, y0: NDArray, t_grid: NDArray, atol: NDArray,
 
 
 def _references(beam: _Beam, weight: float, EI: float) -> tuple[float, float]:
-    """Displacement and velocity scales for the absolute tolerances."""
+    """Displacement and velocity scales w_ref, w_ref omega_ref for the tolerances."""
     L = beam.L
     w_ref = weight * L ** 3 / (48 * EI) if weight > 0 else 1e-6 * L
     return w_ref, w_ref * max(beam.omega[0], math.pi * beam.v / L)
+
+
+def _beam_atol(beam: _Beam, w_ref: float, p_ref: float, rtol: float, n: int) -> NDArray:
+    """Absolute tolerances: q_n to rtol w_ref / n^4, q_n' to rtol p_ref / n^3.
+
+    The static modal amplitudes fall like n^-4, and the contact force
+    contains the modal elastic forces m_b omega_n^2 q_n (omega_n ~ n^2), so a
+    uniform tolerance would let the high modes spoil f.
+    """
+    N = beam.N
+    m = np.arange(1, N + 1, dtype=float)
+    atol = np.full(n, rtol * w_ref)
+    atol[:N] = rtol * w_ref / m ** 4
+    atol[N:2 * N] = rtol * p_ref / m ** 3
+    return atol
 
 
 def _after_exit(beam: _Beam, q: NDArray, p: NDArray, T: float, grid_after: NDArray):
@@ -626,8 +641,7 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
             b[ip] = phi * M * g / mb
             return b
 
-    atol = np.full(n, rtol * w_ref)
-    atol[ip] = rtol * p_ref
+    atol = _beam_atol(beam, w_ref, p_ref, rtol, n)
     if not rigid:
         atol[2 * N] = rtol * min(w_ref, M * g / k_c) if g > 0 else rtol * w_ref
         atol[2 * N + 1] = rtol * p_ref
@@ -796,8 +810,7 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
         b[ip] = phi * gam * (M_w + M_v) * g / mb
         return b
 
-    atol = np.full(n, rtol * w_ref)
-    atol[ip] = rtol * p_ref
+    atol = _beam_atol(beam, w_ref, p_ref, rtol, n)
     atol[izd] = rtol * p_ref
     if internal:
         atol[idd] = rtol * min(w_ref, M_v * g / k_I) if g > 0 else rtol * w_ref

@@ -74,6 +74,15 @@ def cmd_seismic(args: argparse.Namespace) -> dict:
     return out
 
 
+def cmd_example(args: argparse.Namespace) -> dict:
+    from .example import run_example, to_json
+
+    p = _params(args)
+    if args.eps < 0:
+        raise ParameterError(f"--eps = {args.eps} must be >= 0 (1/s)")
+    return to_json(run_example(p, eps=args.eps))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pviaduct_lite",
                                  description="Periodic viaduct under a Rayleigh wave (SI units).")
@@ -88,10 +97,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     b.add_argument("--n-k", type=int, default=41, help="wavenumbers over kL in [0, pi]")
     b.add_argument("--n-bands", type=int, default=10, help="bands per wavenumber")
     sub.add_parser("seismic", parents=[common], help="seismic response of the cell")
+    e = sub.add_parser("example", parents=[common],
+                       help="the paper's numerical example: both vehicles, both planes")
+    e.add_argument("--eps", type=float, default=0.0,
+                   help="exponential window of the frequency integral, 1/s (0 = the paper)")
     args = ap.parse_args(argv)
     try:
-        payload = {"bands": cmd_bands, "seismic": cmd_seismic}[args.command](args)
-    except (ParameterError, ValueError) as err:
+        payload = {"bands": cmd_bands, "seismic": cmd_seismic,
+                   "example": cmd_example}[args.command](args)
+    except (ParameterError, ValueError, np.linalg.LinAlgError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     _write(args.json, payload)

@@ -1,0 +1,121 @@
+"""The paper's numerical example (Section III): both vehicles, both planes, and its findings.
+
+:func:`run_example` computes the interaction force f(tau) and the total beam
+displacement under the vehicle at the contact samples x = xi(tau) over the
+cell's span for the moving mass and the MSS, in-plane and out-of-plane; the
+unit-load responses are shared by both vehicle models.  :func:`findings` turns
+the paper's verbal claims into numbers.  SI units.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .parameters import Parameters
+from .seismic import seismic_response
+from .vehicle import PlaneResult, vehicle_response
+
+
+@dataclass
+class Example:
+    params: Parameters
+    eps: float
+    planes: dict[str, PlaneResult]
+    joint: dict[str, NDArray]
+    seconds: float
+
+    @property
+    def x(self) -> NDArray:
+        return self.planes["in"].x
+
+
+def run_example(p: Parameters, eps: float = 0.0) -> Example:
+    """Section III at the size given by ``p`` (default: the paper's).
+
+    eps > 0 evaluates the frequency integral with the exponential window
+    (the converged alternative of chapter 5); k_c = inf is the paper's rigid contact.
+    """
+    t0 = time.perf_counter()
+    planes = {plane: vehicle_response(p, plane, eps=eps) for plane in ("in", "out")}
+    joint = {plane: planes[plane].cell_response.joint() for plane in ("in", "out")}
+    return Example(params=p, eps=eps, planes=planes, joint=joint,
+                   seconds=time.perf_counter() - t0)
+
+
+def variation(a: NDArray) -> float:
+    """How much |a| changes along the span: max - min of the modulus (same unit as a)."""
+    m = np.abs(a)
+    return float(m.max() - m.min())
+
+
+def relative_variation(a: NDArray) -> float:
+    """(max - min) / mean of the modulus along the span (-)."""
+    m = np.abs(a)
+    return float((m.max() - m.min()) / m.mean())
+
+
+def findings(ex: Example) -> dict:
+    """The paper's findings as numbers, each with a verdict.
+
+    1. The moving-mass force is larger than the MSS force (ratio of moduli, mean and
+       maximum over the span) and 2. changes more along x (max - min of its modulus;
+       the relative change is reported beside it);
+    3. the in-plane displacement under the moving mass is always higher (fraction of
+       positions where |w_mass| > |w_mss|); 4. the out-of-plane one at most positions.
+    """
+    out: dict = {}
+    for plane in ("in", "out"):
+        r = ex.planes[plane]
+        fm, fs = r.models["mass"].force, r.models["mss"].force
+        wm, ws = r.models["mass"].displacement, r.models["mss"].displacement
+        ratio = np.abs(fm) / np.abs(fs)
+        out[plane] = {
+            "force_ratio_mean": float(np.mean(np.abs(fm)) / np.mean(np.abs(fs))),
+            "force_ratio_max": float(np.max(np.abs(fm)) / np.max(np.abs(fs))),
+            "force_ratio_pointwise_min": float(ratio.min()),
+            "force_variation_mass": variation(fm),
+            "force_variation_mss": variation(fs),
+            "force_relative_variation_mass": relative_variation(fm),
+            "force_relative_variation_mss": relative_variation(fs),
+            "disp_ratio_mean": float(np.mean(np.abs(wm)) / np.mean(np.abs(ws))),
+            "disp_fraction_mass_higher": float(np.mean(np.abs(wm) > np.abs(ws))),
+            "disp_variation_mass": variation(wm),
+            "disp_variation_mss": variation(ws),
+            "disp_relative_variation_mass": relative_variation(wm),
+            "disp_relative_variation_mss": relative_variation(ws),
+        }
+        o = out[plane]
+        o["holds_force_larger"] = bool(o["force_ratio_mean"] > 1 and o["force_ratio_max"] > 1)
+        o["holds_force_varies_more"] = bool(o["force_variation_mass"] > o["force_variation_mss"])
+        o["holds_disp_higher"] = bool(o["disp_fraction_mass_higher"] == 1.0 if plane == "in"
+                                      else o["disp_fraction_mass_higher"] > 0.5)
+        o["holds_disp_varies_more"] = bool(o["disp_variation_mass"] > o["disp_variation_mss"])
+    return out
+
+
+def _pairs(z: NDArray) -> list[list[float]]:
+    return [[float(a.real), float(a.imag)] for a in np.atleast_1d(z)]
+
+
+def to_json(ex: Example) -> dict:
+    """The payload of ``python -m pviaduct_lite example`` (see the CLI)."""
+    pay: dict = {"parameters": ex.params.as_dict(), "eps": ex.eps,
+                 "x": [float(v) for v in ex.x]}
+    for m in ("mass", "mss"):
+        pay[m] = {}
+        for plane in ("in", "out"):
+            r = ex.planes[plane]
+            mr = r.models[m]
+            pay[m][plane] = {"force": _pairs(mr.force), "displacement": _pairs(mr.displacement),
+                             "coefficients": _pairs(mr.interaction.f_hat),
+                             "harmonics": [int(j) for j in mr.interaction.j]}
+    names = {"in": ("u_x", "u_z", "theta_y"), "out": ("u_y", "theta_x", "theta_z")}
+    pay["joint"] = {plane: {n: _pairs(v)[0] for n, v in zip(names[plane], ex.joint[plane])}
+                    for plane in ("in", "out")}
+    pay["findings"] = findings(ex)
+    pay["seconds"] = ex.seconds
+    return pay
