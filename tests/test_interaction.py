@@ -1,0 +1,129 @@
+"""Eqs. 4-11: the interaction of the moving mass and the MSS (chapter 6) and the example (chapter 7)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from pviaduct_lite import Parameters
+from pviaduct_lite.interaction import (InteractionError, harmonics_for, solve_interaction,
+                                       suspension_compliance)
+from pviaduct_lite.vehicle import fourier_samples, series, vehicle_response
+
+# a coarse frequency grid: the checks compare solutions computed on the same grid
+P = Parameters.paper().replace(n_freq=3001)
+
+
+@pytest.fixture(scope="module")
+def system():
+    r = vehicle_response(P, "in")
+    j, psi, t = r.models["mass"].interaction.j, r.psi_dot, r.t
+    wk = 2 * np.pi * j * P.v / P.L + psi
+    s_hat = fourier_samples(r.seismic, t, psi, P.v, P.L, j)
+    c = np.stack([fourier_samples(r.contact.chi[:, i], t, psi, P.v, P.L, j) for i in range(len(j))])
+    return r, j, wk, s_hat, c
+
+
+def test_harmonics_for():
+    assert_allclose(harmonics_for(29, 60), np.arange(-29, 30))
+    assert_allclose(harmonics_for(30, 60), np.arange(-30, 30))   # the Nyquist harmonic once
+    with pytest.raises(ValueError, match="n_harmonics = 31"):
+        harmonics_for(31, 60)
+
+
+def test_fourier_samples_roundtrip():
+    # e^{i psi t} sum_k a_k e^{i Omega_k t} sampled and transformed back: exact for |k| < n/2
+    j = np.arange(-29, 30)
+    t = np.arange(60) * P.L / P.v / 60 + 0.013
+    a = np.random.default_rng(2).standard_normal(len(j)) + 0j
+    vals = series(a, j, t, -5.6, P.v, P.L)
+    assert_allclose(fourier_samples(vals, t, -5.6, P.v, P.L, j), a, atol=1e-13)
+
+
+def test_stiff_mss_is_a_moving_mass(system):
+    # the two masses move together as k -> inf; the difference falls like 1/k
+    _, j, wk, s_hat, c = system
+    q = P.replace(k_c=3e8)
+    fm = solve_interaction(q, "mass", j, c, s_hat, wk).f_hat
+    d = [np.abs(solve_interaction(q.replace(k_I=k, k_II=k), "mss", j, c, s_hat, wk).f_hat - fm).max()
+         / np.abs(fm).max() for k in (1e11, 1e13)]
+    assert d[1] < 1e-4
+    assert d[0] / d[1] == pytest.approx(100, rel=0.2)
+
+
+def test_vanishing_mass_is_a_probe_of_the_seismic_acceleration(system):
+    r, j, wk, s_hat, c = system
+    a_s = series(-wk**2 * s_hat, j, r.t, r.psi_dot, P.v, P.L)
+    errs = []
+    for scale in (1e-3, 1e-4):
+        q = P.replace(mass_ratio_v=P.mass_ratio_v * scale)
+        f = series(solve_interaction(q, "mass", j, c, s_hat, wk).f_hat, j, r.t, r.psi_dot, P.v, P.L)
+        errs.append(np.abs(f + q.M * a_s).max() / np.abs(q.M * a_s).max())
+    # the error is the mass's own effect on the viaduct: proportional to M
+    assert errs[0] / errs[1] == pytest.approx(10, rel=0.05)
+    assert errs[1] < 1e-3
+
+
+@pytest.mark.parametrize("model", ["mass", "mss"])
+@pytest.mark.parametrize("k_c", [np.inf, 3e8])
+def test_newton_pointwise(system, model, k_c):
+    # the solved series satisfies Newton's law at every sample (all 60 harmonics used)
+    r, j, wk, s_hat, c = system
+    q = P.replace(k_c=k_c)
+    it = solve_interaction(q, model, j, c, s_hat, wk)
+    f = series(it.f_hat, j, r.t, r.psi_dot, P.v, P.L)
+    w = r.seismic + r.contact.chi @ it.f_hat
+    z = w + (0 if np.isinf(k_c) else f / k_c)
+    zdd = series(-wk**2 * fourier_samples(z, r.t, r.psi_dot, P.v, P.L, j), j, r.t, r.psi_dot, P.v, P.L)
+    if model == "mass":
+        res = q.M * zdd + f
+    else:
+        g = series(it.g_hat, j, r.t, r.psi_dot, P.v, P.L)
+        res = q.M_w * zdd - (g - f)          # lower mass: M_w z_w'' = g - f
+        # upper mass: z_v = g/(M_v w^2) per harmonic, and z_v - z_w = C g
+        zv = it.g_hat / (q.M_v * wk**2)
+        zw = fourier_samples(z, r.t, r.psi_dot, P.v, P.L, j)
+        assert_allclose(zv - zw, suspension_compliance(q, wk) * it.g_hat,
+                        atol=1e-10 * np.abs(zw).max())
+    assert np.abs(res).max() < 1e-9 * np.abs(f).max()
+
+
+def test_singular_system_is_reported(system):
+    # an undamped suspension resonance on harmonic k makes row k of the MSS
+    # system vanish when the vehicle does not touch the viaduct (c = 0, s = 0)
+    _, j, wk, s_hat, c = system
+    q = P.replace(eta_v=0.0)
+    k_eff = 1 / (1 / q.k_I + 1 / q.k_II)
+    w_res = np.sqrt(k_eff / q.M_v)
+    wk2 = wk.copy()
+    wk2[len(j) // 2] = w_res
+    with pytest.raises(InteractionError, match="singular"):
+        solve_interaction(q, "mss", j, 0 * c, s_hat, wk2)
+
+
+def test_example_cli_small(tmp_path):
+    out = tmp_path / "ex.json"
+    r = subprocess.run([sys.executable, "-m", "pviaduct_lite", "example", "--json", str(out),
+                        "--param", "n_freq=1201", "--param", "n_harmonics=10"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    assert d["parameters"]["n_freq"] == 1201
+    assert len(d["x"]) == 60 and d["x"][0] == 0.0
+    for m in ("mass", "mss"):
+        for plane in ("in", "out"):
+            assert len(d[m][plane]["force"]) == 60 and len(d[m][plane]["displacement"]) == 60
+            assert len(d[m][plane]["coefficients"]) == 21
+    assert set(d["joint"]) == {"in", "out"} and "u_z" in d["joint"]["in"]
+    assert d["seconds"] > 0
+
+
+def test_example_cli_rejects_bad_input(tmp_path):
+    for arg, needle in (("v=0", "v = 0.0"), ("n_harmonics=31", "n_harmonics = 31"),
+                        ("n_freq=101", "n_freq = 101")):
+        r = subprocess.run([sys.executable, "-m", "pviaduct_lite", "example", "--json",
+                            str(tmp_path / "x.json"), "--param", arg], capture_output=True, text=True)
+        assert r.returncode == 2 and needle in r.stderr, (arg, r.stderr)
