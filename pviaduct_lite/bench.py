@@ -1,10 +1,18 @@
-"""Benchmark: ``python -m pviaduct_lite.bench [--repeat N]``.
+"""Benchmark: ``python -m pviaduct_lite.bench [--repeat N] [--skip-example]``.
 
-Measures, on this machine, the time to form and solve the Floquet-reduced cell
-system at one (omega, k), per plane: the banded solver (:class:`FloquetSolver`)
-and the sparse-LU reference, with 1 and with 61 load vectors sharing one
-matrix.  Writes ``bench_output/bench.json`` and ``bench_output/bench.png``.
-Timing is the median of ``repeat`` runs (wall clock, perf_counter).
+Measures, on this machine:
+
+1. the time to form and solve the Floquet-reduced cell system at one (omega, k),
+   per plane: the banded solver (:class:`FloquetSolver`) and the sparse-LU
+   reference, with 1 and with 61 load vectors sharing one matrix (median of
+   ``repeat`` runs);
+2. the paper-size example (both vehicles, both planes) in a fresh process: wall
+   time and peak resident memory;
+3. the speed-up of the vectorised unit-load computation over the straightforward
+   method (one sparse solve per frequency and per harmonic), both run in the same
+   process on the same reduced frequency grid, and their agreement.
+
+Writes ``bench_output/bench.json`` and ``bench_output/bench.png``.
 """
 
 from __future__ import annotations
@@ -61,6 +69,82 @@ def run(repeat: int = 300) -> dict:
     return out
 
 
+def run_example_child() -> None:
+    """Run the paper-size example and print wall time and peak RSS (child process)."""
+    import resource
+
+    from .example import run_example
+
+    t0 = time.perf_counter()
+    run_example(Parameters.paper())
+    sec = time.perf_counter() - t0
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # bytes (Linux: KiB)
+    print(json.dumps({"seconds": sec, "peak_rss_bytes": rss}))
+
+
+def example_cost() -> dict:
+    """Wall time and peak memory of the full example, measured in a fresh process."""
+    import subprocess
+    import sys
+
+    t0 = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c",
+                          "from pviaduct_lite.bench import run_example_child; run_example_child()"],
+                         capture_output=True, text=True, check=True)
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    res["process_seconds"] = time.perf_counter() - t0
+    return res
+
+
+def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
+    """Vectorised eq. 3 against one sparse solve per frequency and per harmonic.
+
+    Both evaluate the same frequency sum at the contact samples for the 60
+    harmonics of the paper, in-plane, on ``n_freq_reduced`` frequencies spread
+    over the paper's grid; returns the time per frequency of each and the
+    extrapolation to the full size (60001 frequencies, two planes).  The
+    vectorised method is timed on ``n_freq_fast`` frequencies (it works in
+    blocks; a block of 41 would time its fixed overhead), and both are compared
+    on the ``n_freq_reduced`` common frequencies.
+    """
+    from .floquet import solve_sparse
+    from .interaction import harmonics_for
+    from .moving_load import MovingLoadCell
+    from .unit_loads import sampling
+
+    p = Parameters.paper()
+    grid = sampling(p)
+    om = grid.omega[np.linspace(0, p.n_freq - 1, n_freq_reduced).astype(int)]
+    psi = -5.65
+    j = harmonics_for(p.n_harmonics, grid.samples_per_span)
+    cell = build_cell(p, "in")
+    mlc = MovingLoadCell(cell, stride=p.dt_elements)
+    t_c = mlc.x / p.v
+    k0 = (om - psi) / p.v
+    W = np.exp(1j * np.outer(om, t_c))
+    fast = mlc.accumulate(mlc.frequency_part(om), k0, j, W)
+    om_f = grid.omega[np.linspace(0, p.n_freq - 1, n_freq_fast).astype(int)]
+    t0 = time.perf_counter()
+    mlc.accumulate(mlc.frequency_part(om_f), (om_f - psi) / p.v, j,
+                   np.exp(1j * np.outer(om_f, t_c)))
+    t_fast = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    slow = np.zeros_like(fast)
+    dofs = cell.beam_dof(mlc.contacts, TRANSVERSE["in"])
+    for b, w in enumerate(om):
+        for i, jj in enumerate(j):
+            k = k0[b] - 2 * np.pi * jj / p.L
+            u = solve_sparse(cell, w, k, mlc.load_vector(k))
+            slow[:, i] += W[b] * u[dofs]
+    t_slow = time.perf_counter() - t0
+    per_fast, per_slow = t_fast / len(om_f), t_slow / len(om)
+    return {"n_freq_reduced": n_freq_reduced, "harmonics": len(j),
+            "fast_s_per_frequency": per_fast, "straightforward_s_per_frequency": per_slow,
+            "speedup": per_slow / per_fast,
+            "straightforward_full_size_estimate_s": per_slow * p.n_freq * 2,
+            "relative_difference": float(np.abs(fast - slow).max() / np.abs(slow).max())}
+
+
 def plot(result: dict, path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -87,8 +171,12 @@ def plot(result: dict, path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=300)
+    ap.add_argument("--skip-example", action="store_true", help="skip the full example")
     args = ap.parse_args()
     result = run(args.repeat)
+    result["speedup"] = speedup()
+    if not args.skip_example:
+        result["example"] = example_cost()
     d = output_dir("bench_output")
     (d / "bench.json").write_text(json.dumps(result, indent=1))
     plot(result, d / "bench.png")
@@ -100,6 +188,15 @@ def main() -> None:
               f"(solve only {1e3 * r['banded_solve_61_factored_s']:.3f} ms); "
               f"sparse LU {1e3 * r['sparse_form_solve_1_s']:.3f} ms; "
               f"max rel. difference {r['relative_difference']:.1e}")
+    s = result["speedup"]
+    print(f"eq. 3, in-plane, {s['harmonics']} harmonics: vectorised {1e3 * s['fast_s_per_frequency']:.3f} ms "
+          f"per frequency, straightforward {1e3 * s['straightforward_s_per_frequency']:.1f} ms: "
+          f"speed-up x{s['speedup']:.0f} (max rel. difference {s['relative_difference']:.1e}); the "
+          f"straightforward method would take ~{s['straightforward_full_size_estimate_s'] / 3600:.1f} h at full size")
+    if "example" in result:
+        e = result["example"]
+        print(f"full example (both vehicles, both planes, paper size): {e['seconds']:.1f} s wall, "
+              f"peak memory {e['peak_rss_bytes'] / 2**20:.0f} MiB")
     print(f"wrote {d / 'bench.json'} and {d / 'bench.png'}")
 
 

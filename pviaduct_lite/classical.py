@@ -462,17 +462,20 @@ def _references(beam: _Beam, weight: float, EI: float) -> tuple[float, float]:
 
 
 def _beam_atol(beam: _Beam, w_ref: float, p_ref: float, rtol: float, n: int) -> NDArray:
-    """Absolute tolerances: q_n to rtol w_ref / n^4, q_n' to rtol p_ref / n^3.
+    """Absolute tolerances: q_n to rtol w_ref / n^2, q_n' to rtol p_ref / n.
 
-    The static modal amplitudes fall like n^-4, and the contact force
-    contains the modal elastic forces m_b omega_n^2 q_n (omega_n ~ n^2), so a
-    uniform tolerance would let the high modes spoil f.
+    The contact force contains the modal elastic and damping forces
+    m_b omega_n^2 (q_n + c q_n') with omega_n ~ n^2, so a uniform tolerance
+    lets the (small, n^-4) high modes spoil f.  The exponents are a measured
+    compromise: at rtol = 1e-9 the realistic crossing (L = 32 m, v = 100 m/s,
+    M = 1.75e5 kg, 60 modes) matches an rtol = 1e-12 run to 6e-10 in w and
+    2e-7 of the weight in f; n^-4, n^-3 is 100x more accurate and 3x slower.
     """
     N = beam.N
     m = np.arange(1, N + 1, dtype=float)
     atol = np.full(n, rtol * w_ref)
-    atol[:N] = rtol * w_ref / m ** 4
-    atol[N:2 * N] = rtol * p_ref / m ** 3
+    atol[:N] = rtol * w_ref / m ** 2
+    atol[N:2 * N] = rtol * p_ref / m
     return atol
 
 
@@ -510,7 +513,7 @@ def _check_times(T: float, t_end: float | None, dt: float | None) -> tuple[float
 def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
                 g: float = 9.81, k_c: float = np.inf, n_modes: int = 60,
                 dt: float | None = None, t_end: float | None = None,
-                rtol: float = 1e-10, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
+                rtol: float = 1e-9, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
     """Rigid mass M (weight M g) crossing the span, with its inertia coupled to the beam.
 
     **Sign convention: w, z and all forces are positive DOWNWARD (direction
@@ -560,9 +563,9 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     rtol : float
         Relative tolerance of the integrator, 1e-13..1e-3 (absolute
         tolerances are set from the static deflection scale times rtol).
-        At the default 1e-10 the crossing of the realistic example is
-        reproduced to ~1e-9 (w) and ~1e-6 M g (f) by an independent Radau
-        reference.
+        At the default 1e-9 the realistic crossing (see ``_beam_atol``) is
+        reproduced to ~1e-9 in w and ~3e-7 M g in f by a run at rtol = 1e-12
+        (and BDF, LSODA and Radau agree).
     method : {"BDF", "LSODA", "Radau"}
         solve_ivp method (see ``_integrate``; Radau is much slower with
         rigid contact).
@@ -572,10 +575,12 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     dict
         ``t`` (s), ``x`` = v t (m), ``f`` contact force on the beam (N,
         positive down; 0 after exit), ``w`` beam deflection under the mass
-        w(vt, t) (m, positive down; NaN after exit), ``w_mid`` = w(L/2, t)
-        (m), ``q`` and ``qdot`` modal coordinates and velocities
-        (shape (nt, n_modes)); with finite k_c also ``z``, the displacement
-        of the mass (m, positive down, from its static position; NaN after exit).
+        w(vt, t) (m, positive down; NaN after exit), ``wdot`` its total
+        time derivative d/dt w(vt, t) (m/s; NaN after exit), ``w_mid`` =
+        w(L/2, t) (m), ``q`` and ``qdot`` modal coordinates and velocities
+        (shape (nt, n_modes)); with finite k_c also ``z`` and ``zdot``,
+        displacement (from its static position) and velocity of the mass
+        (positive down; NaN after exit).
     """
     L, EI, mu, v, c = _beam(L, EI, mu, v, c)
     M = _positive("M", M)
@@ -649,6 +654,7 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     q, p = Y[:, iq], Y[:, ip]
     phi, dphi, ddphi = beam.shapes(grid_on)
     w = np.einsum("tn,tn->t", phi, q)
+    wdot = np.einsum("tn,tn->t", phi, p) + v * np.einsum("tn,tn->t", dphi, q)
     if rigid:
         gam = 1.0 / (1.0 + M * np.einsum("tn,tn->t", phi, phi) / mb)
         r = np.einsum("tn,tn->t", 2 * v * dphi, p) + np.einsum("tn,tn->t", v ** 2 * ddphi, q)
@@ -657,19 +663,20 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     else:
         z = Y[:, 2 * N]
         f = M * g + k_c * (z - w)
-    out: dict[str, NDArray] = {"t": grid_on, "f": f, "w": w, "q": q, "qdot": p}
+    out: dict[str, NDArray] = {"t": grid_on, "f": f, "w": w, "wdot": wdot, "q": q, "qdot": p}
+    vehicle = ["w", "wdot"]
     if not rigid:
-        out["z"] = z
+        out["z"], out["zdot"] = z, Y[:, 2 * N + 1]
+        vehicle += ["z", "zdot"]
     if grid_after.size:
         qa, pa = _after_exit(beam, q[-1], p[-1], T, grid_after)
         nan = np.full(grid_after.size, np.nan)
         out["t"] = np.concatenate([grid_on, grid_after])
         out["f"] = np.concatenate([f, np.zeros(grid_after.size)])
-        out["w"] = np.concatenate([w, nan])
         out["q"] = np.concatenate([q, qa])
         out["qdot"] = np.concatenate([p, pa])
-        if not rigid:
-            out["z"] = np.concatenate([z, nan])
+        for key in vehicle:
+            out[key] = np.concatenate([out[key], nan])
     out["x"] = v * out["t"]
     out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
     return out
@@ -679,7 +686,7 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
                        M_v: float, k_I: float, k_II: float, eta_v: float, g: float = 9.81,
                        n_modes: int = 60, dt: float | None = None,
                        t_end: float | None = None,
-                       rtol: float = 1e-10, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
+                       rtol: float = 1e-9, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
     """Two-mass sprung vehicle (MSS) crossing the span, wheel in rigid contact.
 
     **Sign convention: w, all displacements and all forces are positive
@@ -743,10 +750,10 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
     -------
     dict
         ``t``, ``x``, ``f`` (contact force on the beam, N), ``w`` (= z_w, the
-        beam deflection under the wheel, m), ``w_mid``, ``q``, ``qdot`` as in
-        :func:`moving_mass`, plus ``f_V`` (suspension force including the
-        preload M_v g, N), ``z_v`` and ``zdot_v`` (body displacement and
-        velocity) and ``zdot_w`` (wheel velocity).
+        beam deflection under the wheel, m), ``wdot`` (= z_w', m/s),
+        ``w_mid``, ``q``, ``qdot`` as in :func:`moving_mass`, plus ``f_V``
+        (suspension force including the preload M_v g, N), ``z_v`` and
+        ``zdot_v`` (body displacement and velocity).
     """
     L, EI, mu, v, c = _beam(L, EI, mu, v, c)
     M_w, M_v = _positive("M_w", M_w), _positive("M_v", M_v)
@@ -820,14 +827,14 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
     phi, dphi, ddphi = beam.shapes(grid_on)
     dot = lambda a, b: np.einsum("tn,tn->t", a, b)  # noqa: E731
     w = dot(phi, q)
-    zd_w = dot(phi, p) + v * dot(dphi, q)
+    wdot = dot(phi, p) + v * dot(dphi, q)
     f_V = M_v * g + (k_I * Y[:, idd] if internal else k_s * (z_v - w))
     gam = 1.0 / (1.0 + M_w * dot(phi, phi) / mb)
     r = 2 * v * dot(dphi, p) + v ** 2 * dot(ddphi, q)
     phia0 = -dot(phi, Kd * q + Cd * p)
     f = gam * (M_w * g + f_V - M_w * r - M_w * phia0)
     out: dict[str, NDArray] = {"t": grid_on, "f": f, "w": w, "q": q, "qdot": p,
-                               "f_V": f_V, "z_v": z_v, "zdot_v": zd_v, "zdot_w": zd_w}
+                               "f_V": f_V, "z_v": z_v, "zdot_v": zd_v, "wdot": wdot}
     if grid_after.size:
         qa, pa = _after_exit(beam, q[-1], p[-1], T, grid_after)
         nan = np.full(grid_after.size, np.nan)
@@ -835,7 +842,7 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
         out["f"] = np.concatenate([f, np.zeros(grid_after.size)])
         out["q"] = np.concatenate([q, qa])
         out["qdot"] = np.concatenate([p, pa])
-        for key in ("w", "f_V", "z_v", "zdot_v", "zdot_w"):
+        for key in ("w", "wdot", "f_V", "z_v", "zdot_v"):
             out[key] = np.concatenate([out[key], nan])
     out["x"] = v * out["t"]
     out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)

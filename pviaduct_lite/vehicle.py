@@ -118,13 +118,16 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         out.models[m] = ModelResult(it, series(it.f_hat, j, t, psi, p.v, p.L),
                                     us + induced, induced)
     if p.include_weight and plane == "in":
-        c0 = contact_response(p, plane, j, 0.0, 0.0, modulus, eps=eps, cell_solver=mlc)
-        cw = np.stack([fourier_samples(c0.chi[:, i], t, 0.0, p.v, p.L, j)
-                       for i in range(len(j))])
+        # the weight is real: keep the harmonic set symmetric (drop an unpaired
+        # Nyquist harmonic) so that f_{-k} = conj f_k and the response is real
+        jw = j if -j.min() == j.max() else j[j > j.min()]
+        c0 = contact_response(p, plane, jw, 0.0, 0.0, modulus, eps=eps, cell_solver=mlc)
+        cw = np.stack([fourier_samples(c0.chi[:, i], t, 0.0, p.v, p.L, jw)
+                       for i in range(len(jw))])
         for m in models:
-            it = solve_interaction(p, m, j, cw, np.zeros(len(j)), 2 * np.pi * j * p.v / p.L,
+            it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)), 2 * np.pi * jw * p.v / p.L,
                                    gravity=-p.g)
             induced = c0.chi @ it.f_hat
-            out.weight[m] = ModelResult(it, series(it.f_hat, j, t, 0.0, p.v, p.L),
+            out.weight[m] = ModelResult(it, series(it.f_hat, jw, t, 0.0, p.v, p.L),
                                         induced, induced)
     return out

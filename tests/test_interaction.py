@@ -127,3 +127,31 @@ def test_example_cli_rejects_bad_input(tmp_path):
         r = subprocess.run([sys.executable, "-m", "pviaduct_lite", "example", "--json",
                             str(tmp_path / "x.json"), "--param", arg], capture_output=True, text=True)
         assert r.returncode == 2 and needle in r.stderr, (arg, r.stderr)
+
+
+def test_weight_on_decoupled_spans_matches_the_classical_moving_mass():
+    # with the weight as its own harmonic family (psi' = 0) on decoupled simply
+    # supported spans, the periodic steady state of a rigidly attached mass is the
+    # single-span solution from rest: each span is at rest when the mass arrives
+    # and the mass has no state of its own.  The classical reference integrates the
+    # modal equations in time (pviaduct_lite.classical, w positive downward).
+    # Tolerance: the support flexibility (~1e-5) and the N = 30 truncation of the
+    # force series, whose impulses at the kinks of the path are smeared (~1e-3).
+    from pviaduct_lite import classical
+    from pviaduct_lite.limits import decoupled_spans
+    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.sections import beam_section
+
+    c = 2e-3
+    q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
+                        bearing=1e14, pier_radius=40.0)
+    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
+    bs = beam_section(q.w_b, q.h_b)
+    cm = classical.moving_mass(L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c,
+                               M=q.M, g=q.g, n_modes=60, dt=q.L / q.v / 60)
+    w_classical = -np.interp(r.x, cm["x"], cm["w"])          # to z up
+    w = r.weight["mass"].displacement
+    assert np.abs(w.imag).max() < 1e-9 * np.abs(w_classical).max()   # a real load
+    assert np.abs(w.real - w_classical).max() < 3e-3 * np.abs(w_classical).max()
+    # and the mean contact force is the weight
+    assert np.mean(r.weight["mass"].force.real) == pytest.approx(-q.M * q.g, rel=2e-2)
