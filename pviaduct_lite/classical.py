@@ -443,8 +443,8 @@ def _integrate(A_of_t, b_of_t, y0: NDArray, t_grid: NDArray, atol: NDArray,
     the contact point (the added mass M phi phi^T couples into omega_n^2);
     scipy's Radau keeps one Jacobian per step for its three stages, its
     simplified Newton iteration then converges only for tiny steps (~50x
-    slower), while BDF has one implicit stage per step.  Both converge to
-    the same solution (checked in the tests).
+    slower at 60 modes), while BDF has one implicit stage per step.  BDF,
+    LSODA and Radau converge to the same solution (tested at 20 modes).
     """
     sol = solve_ivp(lambda t, y: A_of_t(t) @ y + b_of_t(t), (t_grid[0], t_grid[-1]), y0,
                     method=method, t_eval=t_grid, rtol=rtol, atol=atol,
@@ -506,7 +506,8 @@ def _check_times(T: float, t_end: float | None, dt: float | None) -> tuple[float
     if dt is not None:
         dt = _positive("dt", dt)
         if dt > T / 2:
-            raise ValueError(f"dt = {dt!r} is outside the allowed range 0 < dt <= L/(2 v) = {T / 2:g}")
+            raise ValueError(f"dt = {dt!r} is outside the allowed range "
+                             f"0 < dt <= L/(2 v) = {T / 2:g}")
     return t_end, dt
 
 
@@ -527,9 +528,10 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
         z'' = sum_n [phi_n q_n'' + 2 v phi_n' q_n' + v^2 phi_n'' q_n]   (phi at x = v t),
         q_n'' + c omega_n^2 q_n' + omega_n^2 q_n = f phi_n(vt) / m_b,  m_b = mu L / 2,
 
-    i.e. the state-dependent mass system (m_b I + M phi phi^T) q'' = ... with
-    the convective terms of d^2/dt^2 w(vt, t) (Frýba 1999, §1.4.3, where the
-    same equation of the moving mass is solved approximately).  It is solved
+    i.e. the mass system (m_b I + M phi phi^T) q'' = ..., time dependent
+    through x = v t, with the convective terms of d^2/dt^2 w(vt, t) (cf.
+    Frýba 1999, §1.4.3, the approximate treatment of the inertia of a moving
+    mass).  It is solved
     exactly at every step: the mass matrix is a rank-one update of m_b I, so
 
         f = (M g - M r - M phi.a0) / (1 + M |phi|^2 / m_b),   q'' = a0 + phi f / m_b,
@@ -717,8 +719,8 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
     For eta_v = 0 the node is algebraic: the springs act in series,
     f_V = M_v g + k_s (z_v - z_w), k_s = k_I k_II / (k_I + k_II), and d is
     not a state.  The vehicle enters at t = 0 at rest in this equilibrium;
-    the beam is at rest and undeformed.  Frýba 1999, §1.4.3 treats the
-    moving mass limit k_I, k_II -> inf.
+    the beam is at rest and undeformed.  For k_I, k_II -> inf the vehicle
+    becomes the moving mass M_w + M_v of :func:`moving_mass` (tested).
 
     Parameters
     ----------

@@ -157,7 +157,18 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
         kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
         phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
         W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
-        acc += mlc.accumulate(fp, k0, j, W, phase)
+        try:
+            acc += mlc.accumulate(fp, k0, j, W, phase)
+        except np.linalg.LinAlgError as err:
+            raise np.linalg.LinAlgError(
+                f"the Floquet cell is singular at a frequency of [{w[0]:.6g}, {w[-1]:.6g}] rad/s "
+                f"for psi' = {psi_dot:.6g} rad/s and v = {p.v:g} m/s: an undamped free wave of the "
+                "viaduct moves with the load (a critical speed); use a lossy modulus, eps > 0, "
+                f"or change v or f_s ({err})") from None
+    if not np.all(np.isfinite(acc)):
+        raise np.linalg.LinAlgError(
+            f"the frequency integral of eq. 3 is not finite (v = {p.v:g} m/s, psi' = "
+            f"{psi_dot:.6g} rad/s): a load harmonic meets an undamped resonance of the cell")
     return ContactResponse(x=x, t=t, j=j, chi=acc, psi_dot=psi_dot, v=p.v, L=p.L)
 
 

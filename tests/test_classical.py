@@ -87,8 +87,10 @@ def test_helpers_and_static_series():
     om = cl.natural_frequencies(400, **BEAM)
     k = np.arange(1, 401) * math.pi / L
     series = (2 / (MU * L * om ** 2) * np.sin(k * a) * np.sin(x[:, None] * k)).sum(-1)
-    assert_allclose(cl.static_deflection(x, a, L=L, EI=EI), series, rtol=0, atol=1e-8 * series.max())
-    assert cl.static_deflection(L / 2, L / 2, L=L, EI=EI, F=3.0) == pytest.approx(w_static_mid(3.0), rel=1e-14)
+    assert_allclose(cl.static_deflection(x, a, L=L, EI=EI), series,
+                    rtol=0, atol=1e-8 * series.max())
+    assert (cl.static_deflection(L / 2, L / 2, L=L, EI=EI, F=3.0)
+            == pytest.approx(w_static_mid(3.0), rel=1e-14))
 
 
 # ------------------------------------------------------------ moving force
@@ -100,7 +102,8 @@ def test_moving_force_quasi_static(c):
     # anywhere under the load: the closed-form static deflection
     a = np.array([0.1, 0.37, 0.8]) * L
     w = cl.moving_force(a, a / v, **BEAM, v=v, c=c, n_modes=200)
-    assert_allclose(w, cl.static_deflection(a, a, L=L, EI=EI), rtol=0, atol=1e-4 * w_static_mid(1.0))
+    assert_allclose(w, cl.static_deflection(a, a, L=L, EI=EI),
+                    rtol=0, atol=1e-4 * w_static_mid(1.0))
 
 
 def test_undamped_alpha_half_fryba():
@@ -290,6 +293,15 @@ def test_no_damper_means_springs_in_series(mss):
     assert np.abs(s0["f_V"] - s1["f_V"]).max() < 1e-5 * W
     assert rel(s0["w"], s1["w"]) < 1e-6
     assert rel(s0["w"], mss["w"]) > 1e-4          # the damper does matter
+
+
+def test_integrators_agree():
+    kw = dict(**BEAM, v=V, c=C_KV, M=M_V + M_W, n_modes=20, rtol=1e-10)
+    ref = cl.moving_mass(**kw)                        # BDF
+    for method in ("LSODA", "Radau"):
+        r = cl.moving_mass(**kw, method=method)
+        assert rel(r["w"], ref["w"]) < 1e-7
+        assert np.abs(r["f"] - ref["f"]).max() < 1e-5 * W
 
 
 def test_moving_mass_argument_errors():
