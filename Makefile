@@ -35,8 +35,18 @@ $(STAMP): pyproject.toml $(CONSTRAINTS)
 	$(BIN)/python -m pip install -e . -c $(CONSTRAINTS)
 	touch $@
 
+# The execution cache (jupyter-cache) keys on each notebook's code only; the numerics
+# live in pviaduct_lite/ and data/, so the cache is dropped whenever their content
+# hash changes: a change of the numerics is never served stale.
+NUMERICS_HASH = $(shell cat pviaduct_lite/*.py data/* pyproject.toml | sha256sum | cut -c1-16)
+
 book: $(STAMP)
+	@mkdir -p _build
+	@if [ "$$(cat _build/.numerics_hash 2>/dev/null)" != "$(NUMERICS_HASH)" ]; then \
+	  echo "numerics changed ($(NUMERICS_HASH)): clearing the execution cache"; \
+	  rm -rf _build/.jupyter_cache; fi
 	$(BIN)/jupyter-book build --all -W -n --keep-going .
+	@echo "$(NUMERICS_HASH)" > _build/.numerics_hash
 
 # Both suites always run; the target fails if either fails.
 test: $(STAMP)

@@ -52,6 +52,11 @@ html:
   home_page_in_navbar: true
 
 sphinx:
+  extra_extensions:
+    - sphinx-mathjax-offline            # copies MathJax 3 into _static: no CDN
   config:
     nb_execution_raise_on_error: true   # notebook errors are build errors
     nb_merge_streams: true
+    mathjax_path: mathjax/tex-chtml.js
+    numfig: true                        # numbered figures and equations
+    math_numfig: true

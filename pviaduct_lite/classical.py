@@ -50,6 +50,7 @@ moving constant force" (§1.1 formulation, §1.2 solution, §1.3 special cases,
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -511,10 +512,24 @@ def _check_times(T: float, t_end: float | None, dt: float | None) -> tuple[float
     return t_end, dt
 
 
+def _vehicle_state(vehicle_state: Mapping[str, float] | None, keys: tuple[str, ...],
+                   case: str) -> NDArray:
+    """Entry state of the vehicle as an array in the order ``keys`` (None: all zero)."""
+    if vehicle_state is None:
+        return np.zeros(len(keys))
+    if not isinstance(vehicle_state, Mapping) or set(vehicle_state) != set(keys):
+        given = sorted(vehicle_state) if isinstance(vehicle_state, Mapping) else vehicle_state
+        raise ValueError(f"vehicle_state = {given!r} is outside the allowed range: with "
+                         f"{case} a mapping with exactly the keys {keys}")
+    return np.array([_finite(f"vehicle_state[{k!r}]", vehicle_state[k]) for k in keys])
+
+
 def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
                 g: float = 9.81, k_c: float = np.inf, n_modes: int = 60,
                 dt: float | None = None, t_end: float | None = None,
-                rtol: float = 1e-9, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
+                rtol: float = 1e-9, method: str = "BDF",
+                vehicle_state: Mapping[str, float] | None = None
+                ) -> dict[str, NDArray[np.float64]]:
     """Rigid mass M (weight M g) crossing the span, with its inertia coupled to the beam.
 
     **Sign convention: w, z and all forces are positive DOWNWARD (direction
@@ -584,6 +599,14 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
         displacement (from its static position) and velocity of the mass
         (positive down; NaN after exit).
     """
+    return _moving_mass(L=L, EI=EI, mu=mu, v=v, c=c, M=M, g=g, k_c=k_c, n_modes=n_modes,
+                        dt=dt, t_end=t_end, rtol=rtol, method=method,
+                        vehicle_state=vehicle_state)[0]
+
+
+def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method,
+                 vehicle_state) -> tuple[dict[str, NDArray], dict[str, float]]:
+    """:func:`moving_mass` and the vehicle state at the last on-span sample (exit)."""
     L, EI, mu, v, c = _beam(L, EI, mu, v, c)
     M = _positive("M", M)
     g = _nonneg("g", g)
@@ -600,6 +623,9 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     w_ref, p_ref = _references(beam, M * g, EI)
     mb, Kd, Cd = beam.mb, beam.K, beam.C
     rigid = math.isinf(k_c)
+    keys = () if rigid else ("z", "zdot")
+    state0 = _vehicle_state(vehicle_state, keys, "rigid contact (k_c = inf)" if rigid
+                            else "a contact spring")
     n = 2 * N if rigid else 2 * N + 2
     iq, ip = slice(0, N), slice(N, 2 * N)
     A0 = np.zeros((n, n))
@@ -652,7 +678,10 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     if not rigid:
         atol[2 * N] = rtol * min(w_ref, M * g / k_c) if g > 0 else rtol * w_ref
         atol[2 * N + 1] = rtol * p_ref
-    Y = _integrate(A_of_t, b_of_t, np.zeros(n), grid_on, atol, rtol, method)
+    y0 = np.zeros(n)
+    y0[2 * N:] = state0                   # the beam is at rest and undeformed at entry
+    Y = _integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
+    exit_state = dict(zip(keys, (float(y) for y in Y[-1, 2 * N:])))
     q, p = Y[:, iq], Y[:, ip]
     phi, dphi, ddphi = beam.shapes(grid_on)
     w = np.einsum("tn,tn->t", phi, q)
@@ -681,14 +710,16 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
             out[key] = np.concatenate([out[key], nan])
     out["x"] = v * out["t"]
     out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
-    return out
+    return out, exit_state
 
 
 def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_w: float,
                        M_v: float, k_I: float, k_II: float, eta_v: float, g: float = 9.81,
                        n_modes: int = 60, dt: float | None = None,
                        t_end: float | None = None,
-                       rtol: float = 1e-9, method: str = "BDF") -> dict[str, NDArray[np.float64]]:
+                       rtol: float = 1e-9, method: str = "BDF",
+                       vehicle_state: Mapping[str, float] | None = None
+                       ) -> dict[str, NDArray[np.float64]]:
     """Two-mass sprung vehicle (MSS) crossing the span, wheel in rigid contact.
 
     **Sign convention: w, all displacements and all forces are positive
@@ -757,6 +788,16 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
         (suspension force including the preload M_v g, N), ``z_v`` and
         ``zdot_v`` (body displacement and velocity).
     """
+    return _moving_sprung_mass(L=L, EI=EI, mu=mu, v=v, c=c, M_w=M_w, M_v=M_v, k_I=k_I,
+                               k_II=k_II, eta_v=eta_v, g=g, n_modes=n_modes, dt=dt,
+                               t_end=t_end, rtol=rtol, method=method,
+                               vehicle_state=vehicle_state)[0]
+
+
+def _moving_sprung_mass(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_modes, dt,
+                        t_end, rtol, method, vehicle_state
+                        ) -> tuple[dict[str, NDArray], dict[str, float]]:
+    """:func:`moving_sprung_mass` and the vehicle state at the last on-span sample (exit)."""
     L, EI, mu, v, c = _beam(L, EI, mu, v, c)
     M_w, M_v = _positive("M_w", M_w), _positive("M_v", M_v)
     k_I, k_II = _positive("k_I", k_I), _positive("k_II", k_II)
@@ -772,6 +813,9 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
     w_ref, p_ref = _references(beam, (M_w + M_v) * g, EI)
     mb, Kd, Cd = beam.mb, beam.K, beam.C
     internal = eta_v > 0
+    keys = ("z_v", "zdot_v", "d") if internal else ("z_v", "zdot_v")
+    state0 = _vehicle_state(vehicle_state, keys,
+                            "eta_v > 0" if internal else "eta_v = 0 (d is not a state)")
     k_s = k_I * k_II / (k_I + k_II)
     n = 2 * N + 2 + (1 if internal else 0)
     iq, ip = slice(0, N), slice(N, 2 * N)
@@ -823,7 +867,10 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
     atol[izd] = rtol * p_ref
     if internal:
         atol[idd] = rtol * min(w_ref, M_v * g / k_I) if g > 0 else rtol * w_ref
-    Y = _integrate(A_of_t, b_of_t, np.zeros(n), grid_on, atol, rtol, method)
+    y0 = np.zeros(n)
+    y0[2 * N:] = state0                   # the beam is at rest and undeformed at entry
+    Y = _integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
+    exit_state = dict(zip(keys, (float(y) for y in Y[-1, 2 * N:])))
     q, p = Y[:, iq], Y[:, ip]
     z_v, zd_v = Y[:, iz], Y[:, izd]
     phi, dphi, ddphi = beam.shapes(grid_on)
@@ -848,4 +895,4 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
             out[key] = np.concatenate([out[key], nan])
     out["x"] = v * out["t"]
     out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
-    return out
+    return out, exit_state

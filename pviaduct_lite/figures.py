@@ -1,0 +1,111 @@
+"""The model figure the paper's copy lacks (its Figure 1), drawn with matplotlib.
+
+:func:`draw_model` sketches three spans of the periodic viaduct with the cell
+(pier n at x = nL and beam n), the three springs at a pier top (beam-beam,
+left and right bearing), the pier bases following the Rayleigh wave, and the two
+vehicle models (moving mass; MSS with M_v, k_II, eta_v, k_I, M_w) moving at v.
+Symbols are those of the text.  Purely illustrative: lengths are not to scale.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _spring(ax, x0, y0, x1, y1, n=6, width=0.12, **kw):
+    """A zig-zag spring between two points."""
+    t = np.linspace(0, 1, 2 * n + 3)
+    dx, dy = x1 - x0, y1 - y0
+    length = np.hypot(dx, dy)
+    ux, uy = dx / length, dy / length
+    px, py = -uy, ux
+    off = np.zeros_like(t)
+    off[2:-2] = width * np.where(np.arange(len(t) - 4) % 2 == 0, 1, -1)
+    ax.plot(x0 + t * dx + off * px, y0 + t * dy + off * py, **kw)
+
+
+def _damper(ax, x0, y0, x1, y1, **kw):
+    """A dashpot (vertical) between two points."""
+    ym = 0.5 * (y0 + y1)
+    ax.plot([x0, x0], [y0, ym - 0.12], **kw)
+    ax.plot([x0 - 0.12, x0 + 0.12, x0 + 0.12, x0 - 0.12, x0 - 0.12],
+            [ym + 0.1, ym + 0.1, ym - 0.18, ym - 0.18, ym + 0.1], **kw)
+    ax.plot([x0 - 0.08, x0 + 0.08], [ym - 0.12, ym - 0.12], **kw)
+    ax.plot([x0, x0], [ym - 0.12, y1], **kw)
+
+
+def draw_model(ax=None):
+    """Draw the viaduct cell, its springs, the seismic input and both vehicle models."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import FancyArrowPatch, Rectangle
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(12, 5.2))
+    L, Ld, gap = 4.0, 2.4, 0.16
+    deck, ground = 3.0, 0.0
+    kw = dict(color="k", lw=1.2)
+    for n in (-1, 0, 1):
+        x0 = n * L
+        # beam n (the cell's in blue) and pier n
+        col = "C0" if n == 0 else "0.55"
+        ax.add_patch(Rectangle((x0 + gap, deck), L - 2 * gap, 0.35, color=col, alpha=0.85))
+        ax.add_patch(Rectangle((x0 - 0.15, ground), 0.3, Ld, color=col, alpha=0.85))
+        # bearings (left and right beam-pier springs) and the beam-beam spring
+        _spring(ax, x0 - gap, deck, x0 - 0.05, Ld + 0.02, n=3, width=0.05, color="C3", lw=1)
+        _spring(ax, x0 + gap, deck, x0 + 0.05, Ld + 0.02, n=3, width=0.05, color="C3", lw=1)
+        _spring(ax, x0 - gap, deck + 0.2, x0 + gap, deck + 0.2, n=3, width=0.06, color="C2", lw=1)
+        # the base follows the ground
+        ax.plot([x0 - 0.4, x0 + 0.4], [ground, ground], color="0.3", lw=2)
+    # ground: the Rayleigh wave
+    xs = np.linspace(-1.5 * L, 2.1 * L, 400)
+    ax.plot(xs, ground - 0.35 + 0.12 * np.cos(2.2 * xs), color="C1", lw=1.5)
+    ax.annotate(r"Rayleigh wave $\Gamma_a e^{i(\omega_s t - k_s x)}$, azimuth $\theta_s$, speed $c_R$",
+                (-1.45 * L, ground - 0.8), fontsize=9, color="C1")
+    ax.annotate(r"pier base $n$: $(u_x,u_y,u_z) = (i\chi_R\Gamma_a\cos\theta_s,\ i\chi_R\Gamma_a\sin\theta_s,\ \Gamma_a)e^{-ik_snL}$",
+                (0.2, ground - 1.25), fontsize=9)
+    # labels of the cell
+    ax.annotate("", (0, deck + 0.75), (L, deck + 0.75),
+                arrowprops=dict(arrowstyle="<->", color="C0"))
+    ax.text(L / 2, deck + 0.85, r"cell $n=0$: beam on $[0, L]$, $L$ = 32 m, 120 elements",
+            ha="center", fontsize=9, color="C0")
+    ax.text(0.25, 1.1, r"pier $n$ at $x=nL$" "\n" r"$L_d$ = 12 m, 16 elements", fontsize=8)
+    ax.text(-0.05, deck - 0.55, r"$B_{n-1}$  $P_n$  $A_n$", fontsize=8, ha="center")
+    ax.text(L + 0.1, deck + 0.45, "beam-beam spring\n" r"$B_{n-1}\leftrightarrow A_n$", fontsize=7, color="C2")
+    ax.text(L + 0.35, Ld + 0.1, "bearings\n" r"$B_{n-1}\leftrightarrow P_n$, $A_n\leftrightarrow P_n$",
+            fontsize=7, color="C3")
+    # vehicle models
+    def mass(x, y, w, h, label):
+        ax.add_patch(Rectangle((x - w / 2, y), w, h, fc="w", ec="k", lw=1.2))
+        ax.text(x, y + h / 2, label, ha="center", va="center", fontsize=9)
+
+    # moving mass on span -1
+    xm = -L / 2
+    mass(xm, deck + 0.35, 0.9, 0.45, r"$M$")
+    ax.text(xm, deck + 0.95, "moving mass", ha="center", fontsize=8)
+    # MSS on span 1
+    xv = L + L / 2
+    mass(xv, deck + 0.35, 0.6, 0.3, r"$M_w$")
+    _spring(ax, xv, deck + 0.65, xv, deck + 1.05, n=3, width=0.08, **kw)
+    ax.text(xv + 0.15, deck + 0.8, r"$k_I$", fontsize=8)
+    _spring(ax, xv - 0.18, deck + 1.05, xv - 0.18, deck + 1.5, n=3, width=0.07, **kw)
+    _damper(ax, xv + 0.18, deck + 1.05, xv + 0.18, deck + 1.5, **kw)
+    ax.plot([xv - 0.3, xv + 0.3], [deck + 1.05, deck + 1.05], **kw)
+    ax.text(xv - 0.62, deck + 1.22, r"$k_{II}$", fontsize=8)
+    ax.text(xv + 0.36, deck + 1.22, r"$\eta_v$", fontsize=8)
+    mass(xv, deck + 1.5, 1.0, 0.45, r"$M_v$")
+    ax.text(xv, deck + 2.05, "moving mass-spring system (MSS)", ha="center", fontsize=8)
+    for x in (xm, xv):
+        ax.add_patch(FancyArrowPatch((x + 0.7, deck + 0.6), (x + 1.4, deck + 0.6),
+                                     arrowstyle="->", mutation_scale=12, color="k"))
+        ax.text(x + 1.05, deck + 0.68, r"$v$", fontsize=9)
+    # axes symbol
+    ax.annotate("", (2.05 * L, 0.35), (1.8 * L, 0.35), arrowprops=dict(arrowstyle="->"))
+    ax.annotate("", (1.8 * L, 0.85), (1.8 * L, 0.35), arrowprops=dict(arrowstyle="->"))
+    ax.text(2.07 * L, 0.3, "$x$", fontsize=9)
+    ax.text(1.78 * L, 0.9, "$z$", fontsize=9)
+    ax.text(1.83 * L, 0.55, "$y$ out of the page", fontsize=7)
+    ax.set_xlim(-1.55 * L, 2.3 * L)
+    ax.set_ylim(-1.5, deck + 2.4)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return ax
