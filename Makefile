@@ -19,7 +19,7 @@ export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: help venv book test clean distclean
+.PHONY: help venv book test browser clean distclean
 
 help:
 	@echo "make book       build the book into _build/html (notebooks executed, warnings are errors)"
@@ -48,11 +48,24 @@ book: $(STAMP)
 	$(BIN)/jupyter-book build --all -W -n --keep-going .
 	@echo "$(NUMERICS_HASH)" > _build/.numerics_hash
 
-# Both suites always run; the target fails if either fails.
-test: $(STAMP)
+# Headless Chromium for the browser test: Debian's package (root, as in CI).
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "installing Debian's chromium for the browser test"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	    --no-install-recommends chromium fonts-dejavu-core >/dev/null; }
+
+# All suites always run; the target fails if any fails:
+#  1. unit tests and papermill runs of every chapter with small parameters (tests/)
+#  2. nbval on those small runs (papermill_runs/smoke)
+#  3. the book at the paper's size (strict: any notebook error or warning fails)
+#  4. the built book in headless Chromium, offline
+test: $(STAMP) browser
 	status=0; \
-	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests || status=1; \
-	$(BIN)/python -m pytest -p no:cacheprovider --nbval-lax notebooks || status=1; \
+	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests --ignore=tests/test_browser.py || status=1; \
+	$(BIN)/python -m pytest -p no:cacheprovider --nbval-lax papermill_runs/smoke || status=1; \
+	$(MAKE) book || status=1; \
+	PVIADUCT_BROWSER_TEST=1 $(BIN)/python -m pytest -p no:cacheprovider tests/test_browser.py || status=1; \
 	exit $$status
 
 clean:

@@ -13,5 +13,6 @@ parts:
       - file: notebooks/07_example
   - caption: Reference
     chapters:
+      - file: book/parameters
       - file: book/reproduce
       - file: book/references

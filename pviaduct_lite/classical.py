@@ -33,6 +33,10 @@ Contents
     M g, time integration of the coupled modal model; w positive DOWN.
 :func:`moving_sprung_mass`
     Two-mass sprung vehicle (MSS) in rigid wheel contact; w positive DOWN.
+:func:`moving_mass_spans`, :func:`moving_sprung_mass_spans`
+    The same vehicles crossing a row of identical, decoupled spans, each at
+    rest on entry, the vehicle state carried from span to span; the result
+    of the last span and its distance from the periodic steady state.
 :func:`static_deflection`, :func:`natural_frequencies`,
 :func:`speed_parameter`, :func:`moving_force_modal`
     Helpers (closed forms).
@@ -65,6 +69,8 @@ __all__ = [
     "moving_force",
     "moving_mass",
     "moving_sprung_mass",
+    "moving_mass_spans",
+    "moving_sprung_mass_spans",
 ]
 
 #: |z| below which sinh(z)/z is summed as a Taylor series (error < 1e-17).
@@ -586,6 +592,15 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     method : {"BDF", "LSODA", "Radau"}
         solve_ivp method (see ``_integrate``; Radau is much slower with
         rigid contact).
+    vehicle_state : mapping, optional
+        State of the mass at entry (the beam is always at rest and undeformed
+        then).  Finite k_c: ``{"z": ..., "zdot": ...}``, displacement from
+        the static position on a rigid support (m) and velocity (m/s), both
+        positive down, e.g. the exit state of the previous span
+        (:func:`moving_mass_spans`); default None = static equilibrium at
+        rest, ``z = zdot = 0``.  Rigid contact: the mass has no state of its
+        own (z = w(0, 0) = 0 and z' = d/dt w(vt, t) = 0 at entry onto a span
+        at rest), so only None or an empty mapping is allowed.
 
     Returns
     -------
@@ -778,6 +793,14 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
         Relative tolerance of the integrator, 1e-13..1e-3.
     method : {"BDF", "LSODA", "Radau"}
         solve_ivp method.
+    vehicle_state : mapping, optional
+        State of the vehicle at entry, in the variables above (the beam is
+        always at rest and undeformed then, so the wheel enters with
+        z_w = z_w' = 0): ``{"z_v": ..., "zdot_v": ..., "d": ...}`` for
+        eta_v > 0, ``{"z_v": ..., "zdot_v": ...}`` for eta_v = 0 (m, m/s,
+        positive down, from the static equilibrium on a rigid support; d =
+        z_i - z_w, so f_V = M_v g + k_I d at entry).  Default None = that
+        equilibrium at rest, all zero.  See :func:`moving_sprung_mass_spans`.
 
     Returns
     -------
@@ -896,3 +919,133 @@ def _moving_sprung_mass(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mod
     out["x"] = v * out["t"]
     out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
     return out, exit_state
+
+
+# ------------------------------------------------ a row of identical spans
+def _chain(run, n_spans: Any, vehicle_state: Mapping[str, float] | None) -> dict[str, Any]:
+    """Run ``run(entry_state) -> (out, exit_state)`` span after span; last span's dict.
+
+    Adds ``periodicity`` (max_t |f_k - f_(k-1)| / max_t |f_k| between the last
+    two spans; NaN for one span), ``periodicity_history`` (the same measure
+    for spans 2..n_spans, shape (n_spans - 1,)) and ``vehicle_state_exit``.
+    """
+    n_spans = _count("n_spans", n_spans)
+    state = vehicle_state
+    history: list[float] = []
+    f_prev = None
+    for _ in range(n_spans):
+        out, state = run(state)
+        f = out["f"]
+        if f_prev is not None:
+            change, scale = np.max(np.abs(f - f_prev)), np.max(np.abs(f))
+            history.append(float(change / scale) if scale > 0 else
+                           (0.0 if change == 0 else math.inf))
+        f_prev = f
+    out["periodicity"] = history[-1] if history else math.nan
+    out["periodicity_history"] = np.array(history)
+    out["vehicle_state_exit"] = state
+    return out
+
+
+def moving_sprung_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float,
+                             c: float, M_w: float, M_v: float, k_I: float, k_II: float,
+                             eta_v: float, g: float = 9.81, n_modes: int = 60,
+                             dt: float | None = None, rtol: float = 1e-9,
+                             method: str = "BDF",
+                             vehicle_state: Mapping[str, float] | None = None
+                             ) -> dict[str, Any]:
+    """Sprung vehicle crossing a row of identical, decoupled simply supported spans.
+
+    **Sign convention as in :func:`moving_sprung_mass`: positive DOWNWARD.**
+
+    The vehicle crosses n_spans spans one after the other at constant speed
+    v.  The spans are not coupled (each is a separate simply supported beam
+    of :func:`moving_sprung_mass`) and each is at rest and undeformed when
+    the vehicle arrives.  The vehicle's own state, body displacement and
+    velocity z_v, z_v' and, for eta_v > 0, the internal node state
+    d = z_i - z_w, is carried over from the exit of one span to the entry of
+    the next.  The wheel position is continuous at the joint (z_w = w = 0 at
+    both supports) but its velocity jumps from v w_x(L, T) + w_t(L, T) (the
+    exit value ``wdot[-1]``) to v w_x(0, 0) + w_t(0, 0) = 0, because the
+    slope of the path changes: the joint (support) gives the wheel the
+    impulse -M_w wdot[-1], which is not part of the contact force ``f``
+    sampled on the spans.  z_v, z_v' and d are continuous through the joint
+    (the node is massless, but z_i' stays finite, and z_w is continuous).
+
+    The map from the vehicle state at one entry to the next is affine,
+    s_(k+1) = Phi s_k + b (the beam starts from rest on every span), so the
+    chain approaches the periodic steady state s* = (I - Phi)^-1 b
+    geometrically, with the spectral radius of Phi per span (for the body
+    mode about exp(-zeta_v omega_v L / v)); ``periodicity`` measures how far
+    the last span still is from it.
+
+    Parameters
+    ----------
+    n_spans : int
+        Number of spans crossed, >= 1.
+    L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_modes, dt, rtol, method
+        As in :func:`moving_sprung_mass` (the same for every span).
+    vehicle_state : mapping, optional
+        Vehicle state at the entry of the first span (see
+        :func:`moving_sprung_mass`); default None = static equilibrium at rest.
+
+    Returns
+    -------
+    dict
+        The dict of :func:`moving_sprung_mass` for the LAST span (``t``
+        measured from its entry, 0 <= t <= L/v; ``x`` = v t on that span),
+        plus ``periodicity``: max_t |f_n(t) - f_(n-1)(t)| / max_t |f_n(t)|
+        over the output samples, the relative change of the contact force
+        between the last two spans (NaN for n_spans = 1);
+        ``periodicity_history``: that measure for spans k = 2..n_spans
+        (shape (n_spans - 1,)); ``vehicle_state_exit``: the vehicle state at
+        the exit of the last span, the entry state of a next span.
+    """
+    def run(state):
+        return _moving_sprung_mass(L=L, EI=EI, mu=mu, v=v, c=c, M_w=M_w, M_v=M_v, k_I=k_I,
+                                   k_II=k_II, eta_v=eta_v, g=g, n_modes=n_modes, dt=dt,
+                                   t_end=None, rtol=rtol, method=method,
+                                   vehicle_state=state)
+    return _chain(run, n_spans, vehicle_state)
+
+
+def moving_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float, c: float,
+                      M: float, g: float = 9.81, k_c: float = np.inf, n_modes: int = 60,
+                      dt: float | None = None, rtol: float = 1e-9, method: str = "BDF",
+                      vehicle_state: Mapping[str, float] | None = None) -> dict[str, Any]:
+    """Moving mass crossing a row of identical, decoupled simply supported spans.
+
+    **Sign convention as in :func:`moving_mass`: positive DOWNWARD.**
+
+    As :func:`moving_sprung_mass_spans`, for the mass of :func:`moving_mass`.
+    With a finite contact spring k_c the mass's displacement and velocity
+    z, z' are carried over from one span's exit to the next span's entry
+    (the contact point z_w = w = 0 is continuous at the joint, its velocity
+    jumps to 0; it is massless, so nothing is lost there).  With rigid contact
+    (k_c = inf) the mass has no state of its own: it enters every span with
+    z = z' = 0 and every span repeats the single-span result exactly
+    (``periodicity`` = 0); its momentum M wdot[-1] at the exit is taken by
+    the joint as an impulse that is not part of ``f``.
+
+    Parameters
+    ----------
+    n_spans : int
+        Number of spans crossed, >= 1.
+    L, EI, mu, v, c, M, g, k_c, n_modes, dt, rtol, method
+        As in :func:`moving_mass` (the same for every span).
+    vehicle_state : mapping, optional
+        State ``{"z", "zdot"}`` at the entry of the first span (finite k_c
+        only); default None = static equilibrium at rest.
+
+    Returns
+    -------
+    dict
+        The dict of :func:`moving_mass` for the LAST span plus
+        ``periodicity``, ``periodicity_history`` and ``vehicle_state_exit``
+        as in :func:`moving_sprung_mass_spans` (for rigid contact the exit
+        state is the empty dict).
+    """
+    def run(state):
+        return _moving_mass(L=L, EI=EI, mu=mu, v=v, c=c, M=M, g=g, k_c=k_c, n_modes=n_modes,
+                            dt=dt, t_end=None, rtol=rtol, method=method, vehicle_state=state)
+    return _chain(run, n_spans, vehicle_state)

@@ -1,0 +1,152 @@
+"""The built book as a reader meets it: every page in headless Chromium, offline.
+
+For each HTML page of ``_build/html`` served from a local HTTP server, Chromium
+(Debian's package, no network: every host but 127.0.0.1 resolves to nothing)
+loads the page, runs its scripts, and dumps the DOM and a network log.  Checks:
+
+* no request initiated by the page goes anywhere but 127.0.0.1 (net log);
+* every image on the page was served with status 200, and no page resource failed;
+* every equation is typeset: MathJax replaced each math element (mjx-container),
+  and no raw TeX delimiters remain in the visible text;
+* the page logged nothing to the console (no errors, no uncaught exceptions).
+
+Screenshots of the introduction and of chapter 7 go to ``_build/screenshots``.
+``make test`` runs this after ``make book`` with PVIADUCT_BROWSER_TEST=1; run
+alone without a built book it is skipped with that reason.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+import threading
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+SHOTS = ROOT / "_build" / "screenshots"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+if not (HTML / "index.html").is_file():
+    if os.environ.get("PVIADUCT_BROWSER_TEST") == "1":
+        raise RuntimeError("no built book in _build/html: run `make book` first")
+    pytest.skip("no built book (run `make book`, or `make test` which builds it)",
+                allow_module_level=True)
+if CHROMIUM is None:
+    if os.environ.get("PVIADUCT_BROWSER_TEST") == "1":
+        raise RuntimeError("chromium is not installed (make test installs Debian's package)")
+    pytest.skip("chromium not installed", allow_module_level=True)
+
+PAGES = sorted(str(p.relative_to(HTML)) for p in HTML.rglob("*.html")
+               if "_static" not in p.parts and "_sources" not in p.parts)
+
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--disable-default-apps", "--disable-extensions",
+         "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
+         "--enable-logging=stderr", "--v=0", "--virtual-time-budget=20000"]
+
+
+class _Handler(http.server.SimpleHTTPRequestHandler):
+    log: list = []
+
+    def log_request(self, code="-", size="-"):
+        _Handler.log.append((self.path.split("?")[0], int(code) if str(code).isdigit() else 0))
+
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture(scope="module")
+def server():
+    handler = functools.partial(_Handler, directory=str(HTML))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    t = threading.Thread(target=httpd.serve_forever, daemon=True)
+    t.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+
+
+def _chromium(url: str, *extra: str) -> tuple[str, str, dict]:
+    with tempfile.TemporaryDirectory() as tmp:
+        netlog = Path(tmp) / "net.json"
+        r = subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={tmp}/profile",
+                            f"--log-net-log={netlog}", *extra, url],
+                           capture_output=True, text=True, timeout=120)
+        net = json.loads(netlog.read_text()) if netlog.is_file() else {"events": []}
+    return r.stdout, r.stderr, net
+
+
+def _page_requests(net: dict, origin: str) -> list[str]:
+    """URLs of requests started on behalf of the page (initiator = our server)."""
+    host = urlparse(origin).hostname
+    types = {v: k for k, v in net.get("constants", {}).get("logEventTypes", {}).items()}
+    urls = []
+    for e in net["events"]:
+        if types.get(e.get("type")) != "URL_REQUEST_START_JOB":
+            continue
+        p = e.get("params", {})
+        if host in str(p.get("initiator", "")) or host in str(p.get("network_isolation_key", "")):
+            urls.append(p["url"])
+    return urls
+
+
+def _visible_text(dom: str) -> str:
+    dom = re.sub(r"(?is)<(script|style|pre|code|mjx-container|mjx-assistive-mml|textarea)\b.*?</\1>", " ", dom)
+    dom = re.sub(r"(?s)<[^>]+>", " ", dom)
+    return dom
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_page_offline_images_math_console(server, page):
+    _Handler.log.clear()
+    url = f"{server}/{page}"
+    dom, err, net = _chromium(url, "--dump-dom")
+    assert "<body" in dom, f"{page}: Chromium returned no DOM\n{err[-2000:]}"
+    # 1. nothing leaves localhost
+    requests = _page_requests(net, server)
+    outside = [u for u in requests if urlparse(u).hostname not in ("127.0.0.1", "localhost")
+               and not u.startswith(("data:", "blob:", "about:", "chrome"))]
+    assert not outside, f"{page}: requests leave localhost: {outside}"
+    # 2. images and every resource served
+    failed = [(p, c) for p, c in _Handler.log if c >= 400 and not p.endswith("favicon.ico")]
+    assert not failed, f"{page}: resources failed: {failed}"
+    served = {p for p, c in _Handler.log if c == 200}
+    base = urlparse(url).path.rsplit("/", 1)[0] + "/"
+    for src in re.findall(r'<img[^>]+src="([^"]+)"', dom):
+        if src.startswith("data:"):
+            continue
+        path = urlparse(src).path if src.startswith("http") else os.path.normpath(base + src)
+        assert path in served, f"{page}: image {src} was not served"
+    # 3. equations typeset, no raw TeX left
+    source = (HTML / page).read_text(encoding="utf-8")
+    n_math = len(re.findall(r'class="math[ "]', source))
+    n_typeset = dom.count("<mjx-container")
+    assert n_typeset >= n_math, f"{page}: {n_math} math elements, {n_typeset} typeset"
+    text = _visible_text(dom)
+    raw = [m for m in (r"\(", r"\)", r"\[", r"\]", "$$", r"\begin{", r"\frac") if m in text]
+    assert not raw, f"{page}: raw TeX left on the page: {raw}"
+    # 4. no console output (errors, warnings or uncaught exceptions)
+    console = [ln for ln in err.splitlines() if ":CONSOLE" in ln]
+    assert not console, f"{page}: console messages: {console}"
+
+
+@pytest.mark.parametrize("page, name", [("book/intro.html", "intro.png"),
+                                        ("notebooks/07_example.html", "chapter7.png")])
+def test_screenshots(server, page, name):
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    target = SHOTS / name
+    if target.exists():
+        target.unlink()
+    _chromium(f"{server}/{page}", f"--screenshot={target}", "--window-size=1280,2400",
+              "--hide-scrollbars")
+    assert target.is_file() and target.stat().st_size > 20_000, f"no screenshot of {page}"

@@ -1,0 +1,46 @@
+"""Every chapter re-runs through papermill with non-default, small parameters.
+
+Each notebook's own assertions (its checks against analytical, classical and
+brute-force references) must hold at this size too; the executed copies go to
+``papermill_runs/smoke`` (ignored by git, excluded from the book), where the
+nbval step of ``make test`` re-runs them.
+"""
+
+from pathlib import Path
+
+import pytest
+
+papermill = pytest.importorskip("papermill")
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "papermill_runs" / "smoke"
+
+SMOKE = {
+    "01_cole_cole": {"beta": 0.5, "alpha": 0.3},
+    "02_elements": {"n_beam": 60, "n_pier": 8, "n_modes": 3},
+    "03_cell_floquet": {"n_k": 7, "n_bands": 4, "ring_spans": 3, "ring_modes": 10},
+    "04_seismic": {"f_s": 3.5, "sweep_points": 15, "out_long_spans": [61]},
+    "05_moving_loads": {"n_freq": 3001, "harmonics": [0, 3], "eps_window": 0.5,
+                        "convergence_grid": [1501, 3001, 6001]},
+    "06_interaction": {"n_freq": 3001, "eps_window": 0.5, "check_n_freq": 1201,
+                       "grid_values": [3001, 6001], "N_values": [5, 10, 20, 25, 29, 30]},
+    "07_example": {"n_freq": 3001, "n_harmonics": 20, "eps_converged": 0.5},
+}
+
+
+@pytest.mark.parametrize("name", sorted(SMOKE))
+def test_notebook_runs_with_other_parameters(name):
+    OUT.mkdir(parents=True, exist_ok=True)
+    papermill.execute_notebook(str(ROOT / "notebooks" / f"{name}.ipynb"), str(OUT / f"{name}.ipynb"),
+                               parameters=SMOKE[name], cwd=str(ROOT / "notebooks"),
+                               kernel_name="python3", progress_bar=False)
+
+
+def test_bad_parameter_stops_the_notebook_with_its_name(tmp_path):
+    from papermill.exceptions import PapermillExecutionError
+
+    # (written outside papermill_runs/smoke, which nbval re-runs)
+    with pytest.raises(PapermillExecutionError, match="beta = 1.5 is outside the allowed range"):
+        papermill.execute_notebook(str(ROOT / "notebooks" / "01_cole_cole.ipynb"),
+                                   str(tmp_path / "bad_01.ipynb"), parameters={"beta": 1.5},
+                                   kernel_name="python3", progress_bar=False)
