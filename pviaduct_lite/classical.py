@@ -1049,3 +1049,31 @@ def moving_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float,
         return _moving_mass(L=L, EI=EI, mu=mu, v=v, c=c, M=M, g=g, k_c=k_c, n_modes=n_modes,
                             dt=dt, t_end=None, rtol=rtol, method=method, vehicle_state=state)
     return _chain(run, n_spans, vehicle_state)
+
+
+def moving_sprung_mass_periodic(**kw: Any) -> dict[str, NDArray[np.float64]]:
+    """Periodic steady state of the MSS crossing a row of identical decoupled spans.
+
+    Every span starts from rest, so one span maps the vehicle's entry state
+    s = (z_v, z_v', d) affinely to its exit state, s_exit = Phi s + b
+    (superposition of the linear span problem).  Phi and b come from four
+    single-span runs (three unit entry states without gravity, one from
+    equilibrium); the fixed point s* = (I - Phi)^{-1} b is the state the vehicle
+    carries into every span in the steady state, and the span started from it is
+    returned (the dict of :func:`moving_sprung_mass_spans`, one span).
+    Keyword arguments: those of :func:`moving_sprung_mass` (eta_v > 0).
+    """
+    keys = ("z_v", "zdot_v", "d")
+    if kw.get("eta_v", 0.0) <= 0:
+        raise ValueError("eta_v must be > 0 for the three-state suspension map")
+    r = moving_sprung_mass_spans(n_spans=1, **kw)
+    b = np.array([r["vehicle_state_exit"][k] for k in keys])
+    Phi = []
+    for i, scale in enumerate((1e-2, 1e-1, 1e-2)):
+        state = dict.fromkeys(keys, 0.0)
+        state[keys[i]] = scale
+        ri = moving_sprung_mass_spans(n_spans=1, **{**kw, "g": 0.0}, vehicle_state=state)
+        Phi.append([ri["vehicle_state_exit"][k] / scale for k in keys])
+    Phi = np.array(Phi).T
+    s_star = dict(zip(keys, np.linalg.solve(np.eye(3) - Phi, b)))
+    return moving_sprung_mass_spans(n_spans=1, **kw, vehicle_state=s_star)

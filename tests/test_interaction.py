@@ -155,3 +155,33 @@ def test_weight_on_decoupled_spans_matches_the_classical_moving_mass():
     assert np.abs(w.real - w_classical).max() < 3e-3 * np.abs(w_classical).max()
     # and the mean contact force is the weight
     assert np.mean(r.weight["mass"].force.real) == pytest.approx(-q.M * q.g, rel=2e-2)
+
+
+def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state():
+    # the MSS carries its own state from span to span: its periodic steady state on a
+    # row of decoupled spans is the classical span started from the fixed point of the
+    # span-to-span map (classical.moving_sprung_mass_periodic).  The wheel mass is small,
+    # so the kinks' impulses are 9x smaller than for the moving mass and the N = 29
+    # truncation costs ~1e-4: 1e-3 (a span from rest instead differs by ~5 %).
+    from pviaduct_lite import classical
+    from pviaduct_lite.limits import decoupled_spans
+    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.sections import beam_section
+
+    c = 2e-3
+    q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
+                        bearing=1e14, pier_radius=40.0)
+    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
+    bs = beam_section(q.w_b, q.h_b)
+    cl = classical.moving_sprung_mass_periodic(
+        L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c, M_w=q.M_w, M_v=q.M_v,
+        k_I=q.k_I, k_II=q.k_II, eta_v=q.eta_v, g=q.g, n_modes=30, dt=q.L / q.v / 60)
+    w_cl = -np.interp(r.x, cl["x"], cl["w"])
+    w = r.weight["mss"].displacement.real
+    assert np.abs(w - w_cl).max() < 1e-3 * np.abs(w_cl).max()
+    # suspension force: classical f_V is a compression (positive down) = -g_hat series
+    from pviaduct_lite.vehicle import series
+    it = r.weight["mss"].interaction
+    g = series(it.g_hat, it.j, r.t, 0.0, q.v, q.L).real
+    fV = -np.interp(r.x, cl["x"], cl["f_V"])
+    assert np.abs(g - fV).max() < 1e-3 * np.abs(fV).max()
