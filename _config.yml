@@ -54,6 +54,8 @@ html:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline            # copies MathJax 3 into _static: no CDN
+  local_extensions:
+    unique_scripts: book/_ext           # one copy of each <script> per page
   config:
     nb_execution_raise_on_error: true   # notebook errors are build errors
     nb_merge_streams: true

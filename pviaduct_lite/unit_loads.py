@@ -23,7 +23,10 @@ SI units: s, rad/s, m, and the response per unit load amplitude (m/N).
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+import multiprocessing
 
 import numpy as np
 from numpy.typing import NDArray
@@ -114,6 +117,43 @@ class ContactResponse:
         return m, (base.T @ E) / n
 
 
+_JOBS: dict = {}
+
+
+def _integrate(key: int, lo: int, hi: int) -> NDArray:
+    """Frequency blocks lo..hi of one contact_response job (runs in a worker)."""
+    mlc, p, j, psi_dot, k_s, eps, t, omega, batch = _JOBS[key]
+    acc = np.zeros((len(t), len(j)), complex)
+    scale = (omega[1] - omega[0]) / (2 * np.pi * p.v)
+    for s0 in range(lo, hi, batch):
+        w = omega[s0:min(s0 + batch, hi)]
+        we = w - 1j * eps if eps else w            # the integration line
+        fp = mlc.frequency_part(we)
+        k0 = (we - psi_dot) / p.v
+        kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
+        phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
+        W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
+        try:
+            acc += mlc.accumulate(fp, k0, j, W, phase)
+        except np.linalg.LinAlgError as err:
+            raise np.linalg.LinAlgError(
+                f"the Floquet cell is singular at a frequency of [{w[0]:.6g}, {w[-1]:.6g}] rad/s "
+                f"for psi' = {psi_dot:.6g} rad/s and v = {p.v:g} m/s: an undamped free wave of the "
+                "viaduct moves with the load (a critical speed); use a lossy modulus, eps > 0, "
+                f"or change v or f_s ({err})") from None
+    return acc
+
+
+def workers() -> int:
+    """Processes for the frequency integral: PVIADUCT_WORKERS, default the cores (max 2)."""
+    n = os.environ.get("PVIADUCT_WORKERS")
+    if n is not None:
+        if not n.isdigit() or int(n) < 1:
+            raise ValueError(f"PVIADUCT_WORKERS = {n!r} must be an integer >= 1")
+        return int(n)
+    return max(1, min(2, os.cpu_count() or 1))
+
+
 def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: float,
                      k_s: float = 0.0, modulus: Modulus | None = None, eps: float = 0.0,
                      batch: int = 4000, cell_solver: MovingLoadCell | None = None
@@ -146,25 +186,24 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
     mlc = cell_solver or MovingLoadCell(build_cell(p, plane, modulus), stride=p.dt_elements)
     x = mlc.x
     t = (x - p.xi0) / p.v
-    acc = np.zeros((len(x), len(j)), complex)
     omega = grid.omega
-    scale = grid.d_omega / (2 * np.pi * p.v)
-    for s0 in range(0, len(omega), batch):
-        w = omega[s0:s0 + batch]
-        we = w - 1j * eps if eps else w            # the integration line
-        fp = mlc.frequency_part(we)
-        k0 = (we - psi_dot) / p.v
-        kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
-        phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
-        W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
-        try:
-            acc += mlc.accumulate(fp, k0, j, W, phase)
-        except np.linalg.LinAlgError as err:
-            raise np.linalg.LinAlgError(
-                f"the Floquet cell is singular at a frequency of [{w[0]:.6g}, {w[-1]:.6g}] rad/s "
-                f"for psi' = {psi_dot:.6g} rad/s and v = {p.v:g} m/s: an undamped free wave of the "
-                "viaduct moves with the load (a critical speed); use a lossy modulus, eps > 0, "
-                f"or change v or f_s ({err})") from None
+    key = id(mlc)
+    _JOBS[key] = (mlc, p, j, psi_dot, k_s, eps, t, omega, batch)
+    try:
+        n_w = workers()
+        n = len(omega)
+        if n_w > 1 and n > 4 * batch:
+            # the frequency sum splits into independent halves: one forked worker each
+            # (fork: the workers inherit the job, nothing is pickled but two integers)
+            cuts = np.linspace(0, n, n_w + 1).astype(int)
+            ctx = multiprocessing.get_context("fork")
+            with ProcessPoolExecutor(max_workers=n_w, mp_context=ctx) as ex:
+                parts = [ex.submit(_integrate, key, int(a), int(b)) for a, b in zip(cuts, cuts[1:])]
+                acc = sum(f.result() for f in parts)
+        else:
+            acc = _integrate(key, 0, n)
+    finally:
+        _JOBS.pop(key, None)
     if not np.all(np.isfinite(acc)):
         raise np.linalg.LinAlgError(
             f"the frequency integral of eq. 3 is not finite (v = {p.v:g} m/s, psi' = "
