@@ -22,8 +22,10 @@ SMOKE = {
     "04_seismic": {"f_s": 3.5, "sweep_points": 15, "out_long_spans": [61]},
     "05_moving_loads": {"n_freq": 3001, "harmonics": [0, 3], "eps_window": 0.5,
                         "convergence_grid": [1501, 3001, 6001]},
-    "06_interaction": {"n_freq": 3001, "eps_window": 0.5, "check_n_freq": 1201,
-                       "grid_values": [3001, 6001], "N_values": [5, 10, 20, 25, 29, 30]},
+    # the checks keep their own 15001-point grid (a coarser DFT window would not
+    # outlast the spans' free vibration); the grid study starts where the window works
+    "06_interaction": {"n_freq": 3001, "eps_window": 0.2, "grid_values": [15001, 30001],
+                       "N_values": [5, 10, 20, 25, 29, 30]},
     "07_example": {"n_freq": 3001, "n_harmonics": 20, "eps_converged": 0.5},
 }
 
