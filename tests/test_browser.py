@@ -138,9 +138,9 @@ def test_page_offline_images_math_console(server, page):
     # 4. no console errors.  Chromium's log does not carry the console level, so an
     #    error is a message that reads like one (uncaught exceptions, failed loads,
     #    errors reported by scripts); the theme's informational messages pass.
-    console = [ln for ln in err.splitlines() if ":CONSOLE" in ln]
-    errors = [ln for ln in console
-              if re.search(r"Uncaught|Error|error|Failed|failed|not defined|404|refused", ln)]
+    console = [m.group(1) for m in re.finditer(r':CONSOLE[^\]]*\] "(.*)", source:', err)]
+    errors = [msg for msg in console
+              if re.search(r"Uncaught|Error|error|Failed|failed|not defined|\b404\b|refused", msg)]
     assert not errors, f"{page}: console errors: {errors}"
 
 
