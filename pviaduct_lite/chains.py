@@ -15,43 +15,14 @@ For given end displacements (u_0, u_n) the displacement of interior node c is
     u_c = -(R_c + P_{n-c})^{-1} (Q_c^T u_0 + Q_{n-c} u_n),
 
 because the chain is uniform: its right part of n - c elements is again
-[[P_{n-c}, Q_{n-c}], [., R_{n-c}]].  Arrays carry a leading frequency axis.
+[[P_{n-c}, Q_{n-c}], [., R_{n-c}]].  Arrays are component-first, (d, d, B) with the
+B frequencies last, and the 1x1 and 2x2 block algebra is written out.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import NDArray
-
-
-@dataclass
-class SuperElements:
-    """Blocks of the super-elements of 1..n elements: arrays (B, n, d, d);
-    index m - 1 holds the super-element of m elements."""
-
-    P: NDArray
-    Q: NDArray
-    R: NDArray
-
-    def full(self, m: int) -> NDArray:
-        """(B, 2d, 2d) end-to-end dynamic stiffness of m elements."""
-        P, Q, R = self.P[:, m - 1], self.Q[:, m - 1], self.R[:, m - 1]
-        return np.concatenate([np.concatenate([P, Q], -1),
-                               np.concatenate([np.swapaxes(Q, -1, -2), R], -1)], -2)
-
-    def interior_shapes(self, nodes: NDArray, n: int) -> NDArray:
-        """(B, len(nodes), d, 2d): u_c = T_c [u_0; u_n] for interior nodes 0 < c < n."""
-        nodes = np.asarray(nodes)
-        if np.any(nodes <= 0) or np.any(nodes >= n):
-            raise ValueError("interior nodes must satisfy 0 < c < n")
-        Rc = self.R[:, nodes - 1]
-        Pr = self.P[:, n - nodes - 1]
-        Qc = self.Q[:, nodes - 1]
-        Qr = self.Q[:, n - nodes - 1]
-        rhs = np.concatenate([np.swapaxes(Qc, -1, -2), Qr], -1)
-        return -np.linalg.solve(Rc + Pr, rhs)
 
 
 # --- small-matrix algebra with the matrix indices first: (d, d, B) -------------------
@@ -84,84 +55,46 @@ def _T(A: NDArray) -> NDArray:
     return np.swapaxes(A, 0, 1)
 
 
+def _blocks(Zc: NDArray):
+    d = Zc.shape[0] // 2
+    return Zc[:d, :d], Zc[:d, d:], Zc[d:, :d], Zc[d:, d:]
+
+
+def _add_element(P: NDArray, Q: NDArray, R: NDArray, Zc: NDArray):
+    """Super-element of m elements plus one element on the right (module docstring)."""
+    Z11, Z12, Z21, Z22 = _blocks(Zc)
+    X = _inv(R + Z11)
+    QX = _mul(Q, X)
+    return P - _mul(QX, _T(Q)), -_mul(QX, Z12), Z22 - _mul(_mul(Z21, X), Z12)
+
+
+def _full(P: NDArray, Q: NDArray, R: NDArray) -> NDArray:
+    return np.concatenate([np.concatenate([P, Q], 1), np.concatenate([_T(Q), R], 1)], 0)
+
+
 def sweep_every(Zc: NDArray, n: int, every: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Super-elements of m = every, 2 every, ..., n elements, component-first (d, d, B).
 
     Returns P, Q, R of shape (n // every, d, d, B) (index i <-> m = every (i + 1))
     and the full (2d, 2d, B) end stiffness of n elements.  Zc: element (2d, 2d, B).
     """
-    d = Zc.shape[0] // 2
-    Z11, Z12, Z21, Z22 = Zc[:d, :d], Zc[:d, d:], Zc[d:, :d], Zc[d:, d:]
-    P, Q, R = Z11, Z12, Z22
     if n % every:
         raise ValueError(f"every = {every} must divide n = {n}")
-    keep = n // every
-    Ps = np.empty((keep,) + Z11.shape, complex)
+    P, Q, R = _blocks(Zc)[0], _blocks(Zc)[1], _blocks(Zc)[3]
+    Ps = np.empty((n // every,) + P.shape, complex)
     Qs, Rs = np.empty_like(Ps), np.empty_like(Ps)
-    for m in range(1, n):
-        X = _inv(R + Z11)
-        QX = _mul(Q, X)
-        P = P - _mul(QX, _T(Q))
-        Q = -_mul(QX, Z12)
-        R = Z22 - _mul(_mul(Z21, X), Z12)
-        if (m + 1) % every == 0:
-            i = (m + 1) // every - 1
-            Ps[i], Qs[i], Rs[i] = P, Q, R
-    if every == 1:                      # the loop below starts at two elements
-        Ps[0], Qs[0], Rs[0] = Z11, Z12, Z22
-    full = np.concatenate([np.concatenate([P, Q], 1), np.concatenate([_T(Q), R], 1)], 0)
-    return Ps, Qs, Rs, full
+    if every == 1:
+        Ps[0], Qs[0], Rs[0] = P, Q, R
+    for m in range(2, n + 1):                 # m elements after this step
+        P, Q, R = _add_element(P, Q, R, Zc)
+        if m % every == 0:
+            Ps[m // every - 1], Qs[m // every - 1], Rs[m // every - 1] = P, Q, R
+    return Ps, Qs, Rs, _full(P, Q, R)
 
 
 def end_stiffness_c(Zc: NDArray, n: int) -> NDArray:
     """(2d, 2d, B) end stiffness of n identical elements, component-first."""
-    d = Zc.shape[0] // 2
-    Z11, Z12, Z21, Z22 = Zc[:d, :d], Zc[:d, d:], Zc[d:, :d], Zc[d:, d:]
-    P, Q, R = Z11, Z12, Z22
-    for _ in range(1, n):
-        X = _inv(R + Z11)
-        QX = _mul(Q, X)
-        P = P - _mul(QX, _T(Q))
-        Q = -_mul(QX, Z12)
-        R = Z22 - _mul(_mul(Z21, X), Z12)
-    return np.concatenate([np.concatenate([P, Q], 1), np.concatenate([_T(Q), R], 1)], 0)
-
-
-def element_dynamic(Ke: NDArray, Me: NDArray, s: NDArray, omega: NDArray) -> NDArray:
-    """Z = s K_e - omega^2 M_e for each frequency: (B, 2d, 2d)."""
-    s = np.asarray(s)[:, None, None]
-    w2 = (np.asarray(omega, float) ** 2)[:, None, None]
-    return s * Ke[None] - w2 * Me[None]
-
-
-def sweep(Z: NDArray, n: int) -> SuperElements:
-    """Super-elements of 1..n identical elements with dynamic stiffness Z (B, 2d, 2d)."""
-    B, dd, _ = Z.shape
-    d = dd // 2
-    Z11, Z12, Z21, Z22 = Z[:, :d, :d], Z[:, :d, d:], Z[:, d:, :d], Z[:, d:, d:]
-    P = np.empty((B, n, d, d), complex)
-    Q = np.empty_like(P)
-    R = np.empty_like(P)
-    P[:, 0], Q[:, 0], R[:, 0] = Z11, Z12, Z22
-    for m in range(1, n):
-        X = np.linalg.inv(R[:, m - 1] + Z11)
-        QX = Q[:, m - 1] @ X
-        P[:, m] = P[:, m - 1] - QX @ np.swapaxes(Q[:, m - 1], -1, -2)
-        Q[:, m] = -QX @ Z12
-        R[:, m] = Z22 - Z21 @ X @ Z12
-    return SuperElements(P=P, Q=Q, R=R)
-
-
-def end_stiffness(Z: NDArray, n: int) -> NDArray:
-    """(B, 2d, 2d) end-to-end dynamic stiffness of n identical elements (no history kept)."""
-    d = Z.shape[-1] // 2
-    Z11, Z12, Z21, Z22 = Z[:, :d, :d], Z[:, :d, d:], Z[:, d:, :d], Z[:, d:, d:]
-    P, Q, R = Z11.copy(), Z12.copy(), Z22.copy()
-    for _ in range(1, n):
-        X = np.linalg.inv(R + Z11)
-        QX = Q @ X
-        P = P - QX @ np.swapaxes(Q, -1, -2)
-        Q = -QX @ Z12
-        R = Z22 - Z21 @ X @ Z12
-    return np.concatenate([np.concatenate([P, Q], -1),
-                           np.concatenate([np.swapaxes(Q, -1, -2), R], -1)], -2)
+    P, Q, R = _blocks(Zc)[0], _blocks(Zc)[1], _blocks(Zc)[3]
+    for _ in range(2, n + 1):
+        P, Q, R = _add_element(P, Q, R, Zc)
+    return _full(P, Q, R)
