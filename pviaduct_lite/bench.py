@@ -78,8 +78,12 @@ def run_example_child() -> None:
     t0 = time.perf_counter()
     run_example(Parameters.paper())
     sec = time.perf_counter() - t0
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # bytes (Linux: KiB)
-    print(json.dumps({"seconds": sec, "peak_rss_bytes": rss}))
+    # Linux reports KiB; the frequency integral runs in forked workers, whose peak is
+    # reported separately: their sum bounds the peak of the whole computation
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    workers = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+    print(json.dumps({"seconds": sec, "peak_rss_bytes": own + 2 * workers,
+                      "peak_rss_main_bytes": own, "peak_rss_worker_bytes": workers}))
 
 
 def example_cost() -> dict:
@@ -196,7 +200,9 @@ def main() -> None:
     if "example" in result:
         e = result["example"]
         print(f"full example (both vehicles, both planes, paper size): {e['seconds']:.1f} s wall, "
-              f"peak memory {e['peak_rss_bytes'] / 2**20:.0f} MiB")
+              f"peak memory <= {e['peak_rss_bytes'] / 2**20:.0f} MiB (main process "
+              f"{e['peak_rss_main_bytes'] / 2**20:.0f} MiB + 2 workers of at most "
+              f"{e['peak_rss_worker_bytes'] / 2**20:.0f} MiB)")
     print(f"wrote {d / 'bench.json'} and {d / 'bench.png'}")
 
 

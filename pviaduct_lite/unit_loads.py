@@ -145,13 +145,19 @@ def _integrate(key: int, lo: int, hi: int) -> NDArray:
 
 
 def workers() -> int:
-    """Processes for the frequency integral: PVIADUCT_WORKERS, default the cores (max 2)."""
+    """Processes for the frequency integral: PVIADUCT_WORKERS, default 1.
+
+    Measured on this 2-core machine (python -m pviaduct_lite.bench): the paper-size
+    example takes 11.9 s in one process and 14.5 s with two forked workers (the
+    blocks are memory-bound and OpenBLAS already threads the products), so one
+    process is the default; the option stays for machines with more cores.
+    """
     n = os.environ.get("PVIADUCT_WORKERS")
     if n is not None:
         if not n.isdigit() or int(n) < 1:
             raise ValueError(f"PVIADUCT_WORKERS = {n!r} must be an integer >= 1")
         return int(n)
-    return max(1, min(2, os.cpu_count() or 1))
+    return 1
 
 
 def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: float,
