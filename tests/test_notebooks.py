@@ -26,7 +26,7 @@ SMOKE = {
     # outlast the spans' free vibration); the grid study starts where the window works
     "06_interaction": {"n_freq": 3001, "eps_window": 0.2, "grid_values": [15001, 30001],
                        "N_values": [5, 10, 20, 25, 29, 30]},
-    "07_example": {"n_freq": 3001, "n_harmonics": 20, "eps_converged": 0.5},
+    "07_example": {"n_freq": 3001, "n_harmonics": 20, "eps_converged": 0.5, "v": 80.0},
 }
 
 
