@@ -22,12 +22,6 @@ def _params(args: argparse.Namespace) -> Parameters:
     return Parameters.paper().with_strings(args.param or [])
 
 
-def _json_default(o: Any) -> Any:
-    if isinstance(o, float) and not math.isfinite(o):
-        return str(o)
-    raise TypeError(type(o))
-
-
 def _write(path: str, payload: dict) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     clean = {k: ({n: (str(v) if isinstance(v, float) and not math.isfinite(v) else v)

@@ -16,7 +16,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .parameters import Parameters
-from .seismic import seismic_response
 from .vehicle import PlaneResult, vehicle_response
 
 

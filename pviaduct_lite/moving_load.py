@@ -167,7 +167,7 @@ class MovingLoadCell:
 
     def _solve(self, fp: dict, k0: NDArray, j: NDArray):
         """Particular amplitudes U (2, B, J) and boundary corrections wb (9, B, J)."""
-        p, h, L = self.p, self.h, self.p.L
+        h, L = self.h, self.p.L
         k0 = np.asarray(k0)
         kj = k0[:, None] - 2 * np.pi * np.asarray(j)[None, :] / L      # (B, J)
         Zb = fp["Z"][:, :, :, None]                                     # (4, 4, B, 1)

@@ -48,7 +48,6 @@ class CellResponse:
         e, t = self._locate(s, length, n_el)
         h = length / n_el
         ax, w, phi, sign, kind = spec
-        names = DOF_NAMES[c.plane]
         Es = complex(c.modulus(self.omega))
         if quantity in (w, phi, "moment", "shear"):
             idx = np.stack([dof(e, w), dof(e, phi), dof(e + 1, w), dof(e + 1, phi)], -1)
@@ -61,12 +60,9 @@ class CellResponse:
             I = (sec.I_bend_in if c.plane == "in" else sec.I_bend_out)
             if quantity == "moment":       # M = E I w'' (sagging positive for w up)
                 return Es * I * np.sum(d2N * ue, -1)
-            # V = dM/ds from the cubic: constant in an element
-            xi_ = np.zeros_like(t)
-            d3 = np.stack([12 / h**3 + 0 * xi_, 6 / h**2 + 0 * xi_,
-                           -12 / h**3 + 0 * xi_, 6 / h**2 + 0 * xi_], -1)
-            d3 = d3 * np.array([1.0, sign, 1.0, sign])
-            return Es * I * np.sum(d3 * ue, -1)
+            # V = dM/ds = E I w''' of the cubic: constant in an element
+            d3 = np.array([12 / h**3, sign * 6 / h**2, -12 / h**3, sign * 6 / h**2])
+            return Es * I * (ue @ d3)
         if quantity in (ax, "axial"):
             idx = np.stack([dof(e, ax), dof(e + 1, ax)], -1)
             N, dN = elements.linear(t, h)

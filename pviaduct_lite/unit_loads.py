@@ -108,7 +108,6 @@ class ContactResponse:
         (m, c) with c of shape (J, n_s).
         """
         n = self.n_samples
-        T = self.L / self.v
         t = self.t
         base = self.chi * np.exp(-1j * self.psi_dot * t)[:, None]      # periodic in t, period T
         # t = t0 + c T/n; the DFT needs samples from t0: c_m = (1/n) sum base e^{-i Omega_m t}
