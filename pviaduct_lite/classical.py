@@ -619,15 +619,10 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
                         vehicle_state=vehicle_state)[0]
 
 
-def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method,
-                 vehicle_state) -> tuple[dict[str, NDArray], dict[str, float]]:
-    """:func:`moving_mass` and the vehicle state at the last on-span sample (exit)."""
+def _setup(L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, weight):
+    """Checks shared by the vehicle integrators; the beam, time grids and the
+    modal part of the state matrix (states q, q' first, 2 N of them)."""
     L, EI, mu, v, c = _beam(L, EI, mu, v, c)
-    M = _positive("M", M)
-    g = _nonneg("g", g)
-    k_c = float(k_c)
-    if not (k_c > 0 and not math.isnan(k_c)):
-        raise ValueError(f"k_c = {k_c!r} is outside the allowed range 0 < k_c <= inf")
     N = _count("n_modes", n_modes)
     rtol = _check_rtol(rtol)
     method = _check_method(method)
@@ -635,18 +630,60 @@ def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method
     t_end, dt = _check_times(T, t_end, dt)
     beam = _Beam(L, EI, mu, v, c, N)
     grid_on, grid_after = _time_grid(T, t_end, dt)
-    w_ref, p_ref = _references(beam, M * g, EI)
-    mb, Kd, Cd = beam.mb, beam.K, beam.C
+    w_ref, p_ref = _references(beam, weight, EI)
+    return beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref
+
+
+def _modal_block(beam, N: int, n: int) -> NDArray:
+    """State matrix (n x n) with the beam's modal equations in its first 2 N rows."""
+    iq, ip = slice(0, N), slice(N, 2 * N)
+    A0 = np.zeros((n, n))
+    A0[iq, ip] = np.eye(N)
+    A0[ip, iq] = -np.diag(beam.K)
+    A0[ip, ip] = -np.diag(beam.C)
+    return A0
+
+
+def _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle_keys):
+    """Append the beam's free vibration after the exit (vehicle entries NaN, f = 0),
+    and x = v t, w_mid = w(L/2, t)."""
+    if grid_after.size:
+        qa, pa = _after_exit(beam, out["q"][-1], out["qdot"][-1], T, grid_after)
+        nan = np.full(grid_after.size, np.nan)
+        out["t"] = np.concatenate([grid_on, grid_after])
+        out["f"] = np.concatenate([out["f"], np.zeros(grid_after.size)])
+        out["q"] = np.concatenate([out["q"], qa])
+        out["qdot"] = np.concatenate([out["qdot"], pa])
+        for key in vehicle_keys:
+            out[key] = np.concatenate([out[key], nan])
+    out["x"] = beam.v * out["t"]
+    out["w_mid"] = out["q"] @ np.sin(beam.k * beam.L / 2)
+    return out
+
+
+def _dot(a: NDArray, b: NDArray) -> NDArray:
+    """Row-wise dot product of (nt, N) arrays."""
+    return np.einsum("tn,tn->t", a, b)
+
+
+def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method,
+                 vehicle_state) -> tuple[dict[str, NDArray], dict[str, float]]:
+    """:func:`moving_mass` and the vehicle state at the last on-span sample (exit)."""
+    M = _positive("M", M)
+    g = _nonneg("g", g)
+    k_c = float(k_c)
+    if not (k_c > 0 and not math.isnan(k_c)):
+        raise ValueError(f"k_c = {k_c!r} is outside the allowed range 0 < k_c <= inf")
+    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = _setup(
+        L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, M * g)
+    v, mb, Kd, Cd = beam.v, beam.mb, beam.K, beam.C
     rigid = math.isinf(k_c)
     keys = () if rigid else ("z", "zdot")
     state0 = _vehicle_state(vehicle_state, keys, "rigid contact (k_c = inf)" if rigid
                             else "a contact spring")
     n = 2 * N if rigid else 2 * N + 2
     iq, ip = slice(0, N), slice(N, 2 * N)
-    A0 = np.zeros((n, n))
-    A0[iq, ip] = np.eye(N)
-    A0[ip, iq] = -np.diag(Kd)
-    A0[ip, ip] = -np.diag(Cd)
+    A0 = _modal_block(beam, N, n)
 
     if rigid:
         def parts(t):
@@ -699,12 +736,12 @@ def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method
     exit_state = dict(zip(keys, (float(y) for y in Y[-1, 2 * N:])))
     q, p = Y[:, iq], Y[:, ip]
     phi, dphi, ddphi = beam.shapes(grid_on)
-    w = np.einsum("tn,tn->t", phi, q)
-    wdot = np.einsum("tn,tn->t", phi, p) + v * np.einsum("tn,tn->t", dphi, q)
+    w = _dot(phi, q)
+    wdot = _dot(phi, p) + v * _dot(dphi, q)
     if rigid:
-        gam = 1.0 / (1.0 + M * np.einsum("tn,tn->t", phi, phi) / mb)
-        r = np.einsum("tn,tn->t", 2 * v * dphi, p) + np.einsum("tn,tn->t", v ** 2 * ddphi, q)
-        phia0 = -np.einsum("tn,tn->t", phi, Kd * q + Cd * p)
+        gam = 1.0 / (1.0 + M * _dot(phi, phi) / mb)
+        r = 2 * v * _dot(dphi, p) + v ** 2 * _dot(ddphi, q)
+        phia0 = -_dot(phi, Kd * q + Cd * p)
         f = gam * (M * g - M * r - M * phia0)
     else:
         z = Y[:, 2 * N]
@@ -714,18 +751,7 @@ def _moving_mass(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method
     if not rigid:
         out["z"], out["zdot"] = z, Y[:, 2 * N + 1]
         vehicle += ["z", "zdot"]
-    if grid_after.size:
-        qa, pa = _after_exit(beam, q[-1], p[-1], T, grid_after)
-        nan = np.full(grid_after.size, np.nan)
-        out["t"] = np.concatenate([grid_on, grid_after])
-        out["f"] = np.concatenate([f, np.zeros(grid_after.size)])
-        out["q"] = np.concatenate([q, qa])
-        out["qdot"] = np.concatenate([p, pa])
-        for key in vehicle:
-            out[key] = np.concatenate([out[key], nan])
-    out["x"] = v * out["t"]
-    out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
-    return out, exit_state
+    return _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
 
 
 def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_w: float,
@@ -821,20 +847,13 @@ def _moving_sprung_mass(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mod
                         t_end, rtol, method, vehicle_state
                         ) -> tuple[dict[str, NDArray], dict[str, float]]:
     """:func:`moving_sprung_mass` and the vehicle state at the last on-span sample (exit)."""
-    L, EI, mu, v, c = _beam(L, EI, mu, v, c)
     M_w, M_v = _positive("M_w", M_w), _positive("M_v", M_v)
     k_I, k_II = _positive("k_I", k_I), _positive("k_II", k_II)
     eta_v = _nonneg("eta_v", eta_v)
     g = _nonneg("g", g)
-    N = _count("n_modes", n_modes)
-    rtol = _check_rtol(rtol)
-    method = _check_method(method)
-    T = L / v
-    t_end, dt = _check_times(T, t_end, dt)
-    beam = _Beam(L, EI, mu, v, c, N)
-    grid_on, grid_after = _time_grid(T, t_end, dt)
-    w_ref, p_ref = _references(beam, (M_w + M_v) * g, EI)
-    mb, Kd, Cd = beam.mb, beam.K, beam.C
+    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = _setup(
+        L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, (M_w + M_v) * g)
+    v, mb, Kd, Cd = beam.v, beam.mb, beam.K, beam.C
     internal = eta_v > 0
     keys = ("z_v", "zdot_v", "d") if internal else ("z_v", "zdot_v")
     state0 = _vehicle_state(vehicle_state, keys,
@@ -843,10 +862,7 @@ def _moving_sprung_mass(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mod
     n = 2 * N + 2 + (1 if internal else 0)
     iq, ip = slice(0, N), slice(N, 2 * N)
     iz, izd, idd = 2 * N, 2 * N + 1, 2 * N + 2
-    A0 = np.zeros((n, n))
-    A0[iq, ip] = np.eye(N)
-    A0[ip, iq] = -np.diag(Kd)
-    A0[ip, ip] = -np.diag(Cd)
+    A0 = _modal_block(beam, N, n)
     A0[iz, izd] = 1.0
 
     def fV_row(phi):
@@ -897,28 +913,17 @@ def _moving_sprung_mass(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mod
     q, p = Y[:, iq], Y[:, ip]
     z_v, zd_v = Y[:, iz], Y[:, izd]
     phi, dphi, ddphi = beam.shapes(grid_on)
-    dot = lambda a, b: np.einsum("tn,tn->t", a, b)  # noqa: E731
-    w = dot(phi, q)
-    wdot = dot(phi, p) + v * dot(dphi, q)
+    w = _dot(phi, q)
+    wdot = _dot(phi, p) + v * _dot(dphi, q)
     f_V = M_v * g + (k_I * Y[:, idd] if internal else k_s * (z_v - w))
-    gam = 1.0 / (1.0 + M_w * dot(phi, phi) / mb)
-    r = 2 * v * dot(dphi, p) + v ** 2 * dot(ddphi, q)
-    phia0 = -dot(phi, Kd * q + Cd * p)
+    gam = 1.0 / (1.0 + M_w * _dot(phi, phi) / mb)
+    r = 2 * v * _dot(dphi, p) + v ** 2 * _dot(ddphi, q)
+    phia0 = -_dot(phi, Kd * q + Cd * p)
     f = gam * (M_w * g + f_V - M_w * r - M_w * phia0)
     out: dict[str, NDArray] = {"t": grid_on, "f": f, "w": w, "q": q, "qdot": p,
                                "f_V": f_V, "z_v": z_v, "zdot_v": zd_v, "wdot": wdot}
-    if grid_after.size:
-        qa, pa = _after_exit(beam, q[-1], p[-1], T, grid_after)
-        nan = np.full(grid_after.size, np.nan)
-        out["t"] = np.concatenate([grid_on, grid_after])
-        out["f"] = np.concatenate([f, np.zeros(grid_after.size)])
-        out["q"] = np.concatenate([q, qa])
-        out["qdot"] = np.concatenate([p, pa])
-        for key in ("w", "wdot", "f_V", "z_v", "zdot_v"):
-            out[key] = np.concatenate([out[key], nan])
-    out["x"] = v * out["t"]
-    out["w_mid"] = out["q"] @ np.sin(beam.k * L / 2)
-    return out, exit_state
+    vehicle = ("w", "wdot", "f_V", "z_v", "zdot_v")
+    return _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
 
 
 # ------------------------------------------------ a row of identical spans
