@@ -129,7 +129,25 @@ def test_example_cli_rejects_bad_input(tmp_path):
         assert r.returncode == 2 and needle in r.stderr, (arg, r.stderr)
 
 
-def test_weight_on_decoupled_spans_matches_the_classical_moving_mass():
+@pytest.fixture(scope="module")
+def weight_on_decoupled_spans():
+    """The weight family of both vehicles on decoupled simply supported spans
+    (Kelvin-Voigt c = 2e-3 s), and the span data of the classical references."""
+    from pviaduct_lite.limits import decoupled_spans
+    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.sections import beam_section
+
+    c = 2e-3
+    q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
+                        bearing=1e14, pier_radius=40.0)
+    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
+    bs = beam_section(q.w_b, q.h_b)
+    span = dict(L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c, g=q.g,
+                dt=q.L / q.v / 60)
+    return q, r, span
+
+
+def test_weight_on_decoupled_spans_matches_the_classical_moving_mass(weight_on_decoupled_spans):
     # with the weight as its own harmonic family (psi' = 0) on decoupled simply
     # supported spans, the periodic steady state of a rigidly attached mass is the
     # single-span solution from rest: each span is at rest when the mass arrives
@@ -138,17 +156,9 @@ def test_weight_on_decoupled_spans_matches_the_classical_moving_mass():
     # Tolerance: the support flexibility (~1e-5) and the N = 30 truncation of the
     # force series, whose impulses at the kinks of the path are smeared (~1e-3).
     from pviaduct_lite import classical
-    from pviaduct_lite.limits import decoupled_spans
-    from pviaduct_lite.material import kelvin_voigt
-    from pviaduct_lite.sections import beam_section
 
-    c = 2e-3
-    q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
-                        bearing=1e14, pier_radius=40.0)
-    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
-    bs = beam_section(q.w_b, q.h_b)
-    cm = classical.moving_mass(L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c,
-                               M=q.M, g=q.g, n_modes=60, dt=q.L / q.v / 60)
+    q, r, span = weight_on_decoupled_spans
+    cm = classical.moving_mass(**span, M=q.M, n_modes=60)
     w_classical = -np.interp(r.x, cm["x"], cm["w"])          # to z up
     w = r.weight["mass"].displacement
     assert np.abs(w.imag).max() < 1e-9 * np.abs(w_classical).max()   # a real load
@@ -157,25 +167,18 @@ def test_weight_on_decoupled_spans_matches_the_classical_moving_mass():
     assert np.mean(r.weight["mass"].force.real) == pytest.approx(-q.M * q.g, rel=2e-2)
 
 
-def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state():
+def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state(
+        weight_on_decoupled_spans):
     # the MSS carries its own state from span to span: its periodic steady state on a
     # row of decoupled spans is the classical span started from the fixed point of the
     # span-to-span map (classical.moving_sprung_mass_periodic).  The wheel mass is small,
     # so the kinks' impulses are 9x smaller than for the moving mass and the N = 29
     # truncation costs ~1e-4: 1e-3 (a span from rest instead differs by ~5 %).
     from pviaduct_lite import classical
-    from pviaduct_lite.limits import decoupled_spans
-    from pviaduct_lite.material import kelvin_voigt
-    from pviaduct_lite.sections import beam_section
 
-    c = 2e-3
-    q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
-                        bearing=1e14, pier_radius=40.0)
-    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
-    bs = beam_section(q.w_b, q.h_b)
-    cl = classical.moving_sprung_mass_periodic(
-        L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c, M_w=q.M_w, M_v=q.M_v,
-        k_I=q.k_I, k_II=q.k_II, eta_v=q.eta_v, g=q.g, n_modes=30, dt=q.L / q.v / 60)
+    q, r, span = weight_on_decoupled_spans
+    cl = classical.moving_sprung_mass_periodic(**span, M_w=q.M_w, M_v=q.M_v, k_I=q.k_I,
+                                               k_II=q.k_II, eta_v=q.eta_v, n_modes=30)
     w_cl = -np.interp(r.x, cl["x"], cl["w"])
     w = r.weight["mss"].displacement.real
     assert np.abs(w - w_cl).max() < 1e-3 * np.abs(w_cl).max()
