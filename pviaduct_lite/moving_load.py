@@ -150,9 +150,6 @@ class MovingLoadCell:
         Pr = np.moveaxis(Pr, 0, 2); Qr = np.moveaxis(Qr, 0, 2)
         Xi = chains._inv(Rc + Pr)                        # (2, 2, C-1, B)
         T = -np.concatenate([chains._mul(Xi, chains._T(Qc)), chains._mul(Xi, Qr)], 1)
-        # far from the ends, evanescent shapes decay below 1e-300: flush them to zero,
-        # since subnormal numbers slow every later matrix product by ~100x
-        T[np.abs(T) < 1e-200] = 0.0
         Sa = chains.end_stiffness_c(Z(self.Ka, self.Ma), p.n_beam)
         Spb = chains.end_stiffness_c(Z(self.Kpb, self.Mpb), p.n_pier)
         Spa = chains.end_stiffness_c(Z(self.Kpa, self.Mpa), p.n_pier)
