@@ -2,6 +2,9 @@
 format: jb-book
 root: book/intro
 parts:
+  - caption: The model
+    chapters:
+      - file: book/model
   - caption: Chapters
     chapters:
       - file: notebooks/01_cole_cole

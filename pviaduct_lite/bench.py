@@ -24,10 +24,12 @@ import time
 
 import numpy as np
 
-from .cell import TRANSVERSE, build_cell
+from .cell import build_cell
 from .floquet import FloquetSolver, solve_sparse
 from .parameters import Parameters
 from .paths import output_dir
+from .planes import PLANES
+from .rayleigh import seismic_trace
 
 
 def _median_time(fn, repeat: int) -> float:
@@ -41,16 +43,17 @@ def _median_time(fn, repeat: int) -> float:
 
 def run(repeat: int = 300) -> dict:
     p = Parameters.paper()
-    omega, k = 2 * np.pi * 3.0, 0.245
+    trace = seismic_trace(p)            # the seismic (omega_s, k_s) of the paper's example
+    omega, k = trace.omega, trace.k
     rng = np.random.default_rng(0)
     out: dict = {"machine": platform.processor() or platform.machine(),
                  "python": platform.python_version(), "numpy": np.__version__,
                  "omega": omega, "k": k, "repeat": repeat, "planes": {}}
-    for plane in ("in", "out"):
+    for plane, spec in PLANES.items():
         cell = build_cell(p, plane)
         s = FloquetSolver(cell)
         f1 = np.zeros(cell.ndof)
-        f1[cell.beam_dof(37, TRANSVERSE[plane])] = 1.0
+        f1[cell.beam_dof(37, spec.transverse)] = 1.0
         f61 = rng.standard_normal((cell.ndof, 61))
         lu = s.factor(omega, k)
         rhs61 = f61[s.dofs].astype(complex)
@@ -78,12 +81,9 @@ def run_example_child() -> None:
     t0 = time.perf_counter()
     run_example(Parameters.paper())
     sec = time.perf_counter() - t0
-    # Linux reports KiB; the frequency integral runs in forked workers, whose peak is
-    # reported separately: their sum bounds the peak of the whole computation
+    # Linux reports KiB; the whole computation runs in this one process
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    workers = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
-    print(json.dumps({"seconds": sec, "peak_rss_bytes": own + 2 * workers,
-                      "peak_rss_main_bytes": own, "peak_rss_worker_bytes": workers}))
+    print(json.dumps({"seconds": sec, "peak_rss_bytes": own}))
 
 
 def example_cost() -> dict:
@@ -111,15 +111,13 @@ def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
     blocks; a block of 41 would time its fixed overhead), and both are compared
     on the ``n_freq_reduced`` common frequencies.
     """
-    from .floquet import solve_sparse
-    from .interaction import harmonics_for
-    from .moving_load import MovingLoadCell
-    from .unit_loads import sampling
+    from .receptance import MovingLoadCell
+    from .sampling import harmonics_for, sampling
 
     p = Parameters.paper()
     grid = sampling(p)
     om = grid.omega[np.linspace(0, p.n_freq - 1, n_freq_reduced).astype(int)]
-    psi = -5.65
+    psi = seismic_trace(p).psi_dot          # psi' of the paper's example, rad/s
     j = harmonics_for(p.n_harmonics, grid.samples_per_span)
     cell = build_cell(p, "in")
     mlc = MovingLoadCell(cell, stride=p.dt_elements)
@@ -134,7 +132,7 @@ def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
     t_fast = time.perf_counter() - t0
     t0 = time.perf_counter()
     slow = np.zeros_like(fast)
-    dofs = cell.beam_dof(mlc.contacts, TRANSVERSE["in"])
+    dofs = cell.beam_dof(mlc.contacts, PLANES["in"].transverse)
     for b, w in enumerate(om):
         for i, jj in enumerate(j):
             k = k0[b] - 2 * np.pi * jj / p.L
@@ -200,9 +198,7 @@ def main() -> None:
     if "example" in result:
         e = result["example"]
         print(f"full example (both vehicles, both planes, paper size): {e['seconds']:.1f} s wall, "
-              f"peak memory <= {e['peak_rss_bytes'] / 2**20:.0f} MiB (main process "
-              f"{e['peak_rss_main_bytes'] / 2**20:.0f} MiB + 2 workers of at most "
-              f"{e['peak_rss_worker_bytes'] / 2**20:.0f} MiB)")
+              f"peak memory {e['peak_rss_bytes'] / 2**20:.0f} MiB")
     print(f"wrote {d / 'bench.json'} and {d / 'bench.png'}")
 
 

@@ -1,27 +1,19 @@
 """One cell of the periodic viaduct: assembly and Floquet reduction.
 
-Cell n = pier n at x = nL plus beam n on [nL, (n+1)L] (MODEL.md "Conventions").
+Cell n = pier n at x = nL plus beam n on [nL, (n+1)L] ("The model" page).
 Beam nodes j = 0..n_beam at x = j L / n_beam (node 0 = A_n, node n_beam = B_n);
 pier nodes m = 0..n_pier at height z = m L_d / n_pier above the base (node 0 =
 base, node n_pier = P_n, the pier top, at the level of the beam axis).
 
-Each plane has three degrees of freedom per node (MODEL.md "Members"):
-
-========  ====================  =====================================
-plane     nodal dofs            members
-========  ====================  =====================================
-``in``    u_x, u_z, theta_y     beam: bar u_x, bending u_z-theta_y;
-                                pier: bar u_z, bending u_x-theta_y
-``out``   u_y, theta_x, theta_z beam: torsion theta_x, bending u_y-theta_z;
-                                pier: torsion theta_z, bending u_y-theta_x
-========  ====================  =====================================
+Each plane has three degrees of freedom per node; which member carries which
+is described once in :mod:`pviaduct_lite.planes` ("The model" page).
 
 Rotations are physical (right-hand rule about the global axes), so the springs
 that tie a beam rotation to a pier rotation act on the same quantity.
 
 Springs (Table 2) act at the top of pier n and tie B_{n-1} <-> A_n (beam-beam),
 B_{n-1} <-> P_n (left bearing) and A_n <-> P_n (right bearing), each dof to the
-same dof.  In cell 0, B_{-1} is a *ghost* node; the Floquet condition
+same dof ("The model" page, spring table).  In cell 0, B_{-1} is a *ghost* node; the Floquet condition
 u(x - L) = e^{+ikL} u(x) (response to e^{-ikx} loading) gives u_{B_{-1}} =
 e^{ikL} u_{B_0}.  With T = [I; e^{ikL} P] the reduced stiffness is
 
@@ -35,40 +27,18 @@ of the cell is D(omega, k) = s(omega) K_el + K_0 + e^{ikL} C + e^{-ikL} C^T
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from . import elements
 from .material import Modulus, cole_cole_modulus
 from .parameters import Parameters
-from .sections import Section, beam_section, circle_section
-
-Plane = Literal["in", "out"]
-PLANES: tuple[str, str] = ("in", "out")
-DOF_NAMES: dict[str, tuple[str, str, str]] = {
-    "in": ("ux", "uz", "ry"),
-    "out": ("uy", "rx", "rz"),
-}
-# transverse displacement under the vehicle and the direction of its force
-TRANSVERSE: dict[str, str] = {"in": "uz", "out": "uy"}
-
-# (axial-type dof, bending w, bending phi, sign of phi = sign * dw/ds, kind of axial)
-_BEAM = {"in": ("ux", "uz", "ry", -1.0, "bar"), "out": ("rx", "uy", "rz", +1.0, "torsion")}
-_PIER = {"in": ("uz", "ux", "ry", +1.0, "bar"), "out": ("rz", "uy", "rx", -1.0, "torsion")}
-
-
-def check_plane(plane: str) -> str:
-    """Validate a plane name ('in' or 'out')."""
-    if plane not in PLANES:
-        raise ValueError(f"plane = {plane!r} is not allowed; use 'in' or 'out'")
-    return plane
-
+from .planes import DOF_NAMES, Member, Plane, check_plane, get_plane
+from .sections import Section
 
 def springs(p: Parameters, plane: str) -> dict[str, dict[str, float]]:
-    """Spring stiffnesses of Table 2 per tie and dof (MODEL.md's mapping).
+    """Spring stiffnesses of Table 2 per tie and dof (the spring table of "The model").
 
     Returns ``{"bb": {dof: k}, "lp": {...}, "rp": {...}}``: beam-beam
     B_{n-1}-A_n, left bearing B_{n-1}-P_n, right bearing A_n-P_n.
@@ -104,6 +74,11 @@ class Cell:
     modulus: Modulus = field(repr=False)
 
     # ---------------------------------------------------------- numbering
+    @property
+    def spec(self) -> Plane:
+        """The plane's dofs and members (:mod:`pviaduct_lite.planes`)."""
+        return get_plane(self.plane)
+
     @property
     def n_beam(self) -> int:
         return self.params.n_beam
@@ -181,50 +156,32 @@ def build_cell(p: Parameters, plane: str, modulus: Modulus | None = None,
         In-plane (x-z) or out-of-plane problem.
     modulus : callable, optional
         Complex Young's modulus E(omega) in Pa; default the Cole-Cole modulus of
-        ``p``.  G = E / (2 (1 + nu)).
+        ``p``.  G = E / (2 (1 + nu)) (:func:`~pviaduct_lite.material.shear_modulus`).
     E_ref : float, optional
         Reference modulus of ``K_el`` (default ``p.E_inf``).
     """
-    check_plane(plane)
+    pl = get_plane(plane)
     modulus = cole_cole_modulus(p) if modulus is None else modulus
     E_ref = p.E_inf if E_ref is None else float(E_ref)
-    G_ref = E_ref / (2.0 * (1.0 + p.nu))
-    bs, ps = beam_section(p.w_b, p.h_b), circle_section(p.R_d)
     n = 3 * (p.n_beam + 1 + p.n_pier + 1)
     rows: list[NDArray] = []
     cols: list[NDArray] = []
     kv: list[NDArray] = []
     mv: list[NDArray] = []
-    names = DOF_NAMES[plane]
 
     def add(idx: NDArray, Ke: NDArray, Me: NDArray) -> None:
         r, c = np.meshgrid(idx, idx, indexing="ij")
         rows.append(r.ravel()); cols.append(c.ravel())
         kv.append(Ke.ravel()); mv.append(Me.ravel())
 
-    def member(first_node_dof: int, n_el: int, length: float, sec: Section,
-               spec: tuple[str, str, str, float, str], bend_I: float) -> None:
-        ax, w, phi, sign, kind = spec
-        h = length / n_el
-        if kind == "bar":
-            Ka, Ma = elements.bar(E_ref * sec.A, p.rho * sec.A, h)
-        else:
-            Ka, Ma = elements.torsion(G_ref * sec.J, p.rho * sec.I_p, h)
-        Kb, Mb = elements.bending(E_ref * bend_I, p.rho * sec.A, h, sign)
-        ia, iw, ip = names.index(ax), names.index(w), names.index(phi)
-        for e in range(n_el):
-            n0 = first_node_dof + 3 * e
-            n1 = n0 + 3
-            add(np.array([n0 + ia, n1 + ia]), Ka, Ma)
-            add(np.array([n0 + iw, n0 + ip, n1 + iw, n1 + ip]), Kb, Mb)
-
-    beam_I = bs.I_bend_in if plane == "in" else bs.I_bend_out
-    pier_I = ps.I_bend_in if plane == "in" else ps.I_bend_out
-    member(0, p.n_beam, p.L, bs, _BEAM[plane], beam_I)
-    member(3 * (p.n_beam + 1), p.n_pier, p.L_d, ps, _PIER[plane], pier_I)
+    for member, first in ((pl.beam, 0), (pl.pier, 3 * (p.n_beam + 1))):
+        for idx, Ke, Me in member_blocks(p, pl, member, E_ref,
+                                         lambda e, first=first: first + 3 * e):
+            add(idx, Ke, Me)
     r, c = np.concatenate(rows), np.concatenate(cols)
     K_el = sp.csr_matrix((np.concatenate(kv), (r, c)), shape=(n, n))
     M = sp.csr_matrix((np.concatenate(mv), (r, c)), shape=(n, n))
+    names = pl.dofs
 
     # springs on the extended dofs: cell dofs 0..n-1 plus ghost B_{-1} at n..n+2
     A = 0
@@ -244,4 +201,20 @@ def build_cell(p: Parameters, plane: str, modulus: Modulus | None = None,
     K0 = (Kcc + Pm.T @ Kgg @ Pm).tocsr()
     C = (Kcg @ Pm).tocsr()
     return Cell(params=p, plane=plane, E_ref=E_ref, K_el=K_el, M=M, K0=K0, C=C,
-                beam_section=bs, pier_section=ps, modulus=modulus)
+                beam_section=pl.beam.section(p), pier_section=pl.pier.section(p),
+                modulus=modulus)
+
+
+def member_blocks(p: Parameters, pl: Plane, member: Member, E: complex, node_dof):
+    """The element blocks of one member: (dof indices, K_e, M_e) per element and kind.
+
+    ``node_dof(i)`` gives the index of the first dof of the member's node i (its
+    three dofs follow in the plane's order); E is the modulus of the stiffness, Pa.
+    Shared by the cell and the many-span brute-force models.
+    """
+    Ka, Ma, Kb, Mb = member.element_matrices(p, E)
+    ia, iw, ip = pl.index(member.axial), pl.index(member.w), pl.index(member.phi)
+    for e in range(member.n_elements(p)):
+        a, b = node_dof(e), node_dof(e + 1)
+        yield np.array([a + ia, b + ia]), Ka, Ma
+        yield np.array([a + iw, a + ip, b + iw, b + ip]), Kb, Mb

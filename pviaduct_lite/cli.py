@@ -3,32 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
-from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from .jsonio import complex_pair, complex_pairs, write_json
 from .parameters import ParameterError, Parameters
-
-
-def _pair(z: complex) -> list[float]:
-    return [float(np.real(z)), float(np.imag(z))]
 
 
 def _params(args: argparse.Namespace) -> Parameters:
     return Parameters.paper().with_strings(args.param or [])
-
-
-def _write(path: str, payload: dict) -> None:
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    clean = {k: ({n: (str(v) if isinstance(v, float) and not math.isfinite(v) else v)
-                  for n, v in val.items()} if k == "parameters" else val)
-             for k, val in payload.items()}
-    with open(path, "w", encoding="utf-8") as fh:
-        json.dump(clean, fh, indent=1)
 
 
 def cmd_bands(args: argparse.Namespace) -> dict:
@@ -48,21 +33,22 @@ def cmd_bands(args: argparse.Namespace) -> dict:
 
 
 def cmd_seismic(args: argparse.Namespace) -> dict:
-    from .cell import TRANSVERSE
-    from .rayleigh import rayleigh_wave
+    from .planes import PLANES
+    from .rayleigh import seismic_trace
     from .seismic import seismic_response
 
     p = _params(args)
-    w = rayleigh_wave(p)
+    trace = seismic_trace(p)
+    w = trace.wave
     out: dict[str, Any] = {"c_S": w.c_S, "c_P": w.c_P, "c_R": w.c_R, "chi_R": w.chi_R,
-                           "k_s": p.omega_s / w.c_R * math.cos(math.radians(p.theta_s))}
-    for plane in ("in", "out"):
-        r = seismic_response(p, plane)
-        q = TRANSVERSE[plane]
+                           "k_s": trace.k}
+    for plane, spec in PLANES.items():
+        r = seismic_response(p, plane, trace)
+        q = spec.transverse
         out[plane] = {
             "quantity": q,
-            "midspan_displacement": _pair(r.beam_local(p.L / 2, q)[0]),
-            "joint_relative": [_pair(z) for z in r.joint()],
+            "midspan_displacement": complex_pair(r.beam_local(p.L / 2, q)[0]),
+            "joint_relative": complex_pairs(r.joint()),
         }
     out["parameters"] = p.as_dict()
     return out
@@ -102,6 +88,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, ValueError, np.linalg.LinAlgError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    _write(args.json, payload)
+    write_json(args.json, payload)
     print(f"wrote {args.json}")
     return 0

@@ -15,14 +15,23 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .cell import build_cell
+from .coupling import PlaneResult, vehicle_response
+from .jsonio import complex_pair, complex_pairs
 from .parameters import Parameters
-from .vehicle import PlaneResult, vehicle_response
+from .planes import DOF_NAMES, PLANES
+from .rayleigh import SeismicTrace, seismic_trace
 
 
 @dataclass
 class Example:
+    """Both planes of one run: the parameters, the window eps (1/s), the seismic trace,
+    the per-plane results, the relative joint motion A_1 - B_0 per plane (m, rad)
+    and the wall time (s)."""
+
     params: Parameters
     eps: float
+    trace: SeismicTrace
     planes: dict[str, PlaneResult]
     joint: dict[str, NDArray]
     seconds: float
@@ -39,9 +48,11 @@ def run_example(p: Parameters, eps: float = 0.0) -> Example:
     (the converged alternative of chapter 5); k_c = inf is the paper's rigid contact.
     """
     t0 = time.perf_counter()
-    planes = {plane: vehicle_response(p, plane, eps=eps) for plane in ("in", "out")}
-    joint = {plane: planes[plane].cell_response.joint() for plane in ("in", "out")}
-    return Example(params=p, eps=eps, planes=planes, joint=joint,
+    trace = seismic_trace(p)                     # the Rayleigh equation, solved once
+    planes = {plane: vehicle_response(p, plane, eps=eps, cell=build_cell(p, plane), trace=trace)
+              for plane in PLANES}
+    joint = {plane: planes[plane].cell_response.joint() for plane in PLANES}
+    return Example(params=p, eps=eps, trace=trace, planes=planes, joint=joint,
                    seconds=time.perf_counter() - t0)
 
 
@@ -96,10 +107,6 @@ def findings(ex: Example) -> dict:
     return out
 
 
-def _pairs(z: NDArray) -> list[list[float]]:
-    return [[float(a.real), float(a.imag)] for a in np.atleast_1d(z)]
-
-
 def to_json(ex: Example) -> dict:
     """The payload of ``python -m pviaduct_lite example`` (see the CLI)."""
     pay: dict = {"parameters": ex.params.as_dict(), "eps": ex.eps,
@@ -109,12 +116,12 @@ def to_json(ex: Example) -> dict:
         for plane in ("in", "out"):
             r = ex.planes[plane]
             mr = r.models[m]
-            pay[m][plane] = {"force": _pairs(mr.force), "displacement": _pairs(mr.displacement),
-                             "coefficients": _pairs(mr.interaction.f_hat),
+            pay[m][plane] = {"force": complex_pairs(mr.force),
+                             "displacement": complex_pairs(mr.displacement),
+                             "coefficients": complex_pairs(mr.interaction.f_hat),
                              "harmonics": [int(j) for j in mr.interaction.j]}
-    names = {"in": ("u_x", "u_z", "theta_y"), "out": ("u_y", "theta_x", "theta_z")}
-    pay["joint"] = {plane: {n: _pairs(v)[0] for n, v in zip(names[plane], ex.joint[plane])}
-                    for plane in ("in", "out")}
+    pay["joint"] = {plane: {n: complex_pair(v) for n, v in zip(DOF_NAMES[plane], ex.joint[plane])}
+                    for plane in PLANES}
     pay["findings"] = findings(ex)
     pay["seconds"] = ex.seconds
     return pay

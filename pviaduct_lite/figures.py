@@ -1,6 +1,9 @@
-"""The model figure the paper's copy lacks (its Figure 1), drawn with matplotlib.
+"""The book's figures that more than a few lines draw (matplotlib).
 
-:func:`draw_model` sketches three spans of the periodic viaduct with the cell
+:func:`complex_panels` is the paper's six-panel layout of Figures 2 and 3 (rows:
+real part, imaginary part, modulus; columns: in-plane, out-of-plane), used by
+chapters 4 and 7; :func:`example_panels` fills it with a run of the numerical
+example.  :func:`draw_model` sketches three spans of the periodic viaduct with the cell
 (pier n at x = nL and beam n), the three springs at a pier top (beam-beam,
 left and right bearing), the pier bases following the Rayleigh wave, and the two
 vehicle models (moving mass; MSS with M_v, k_II, eta_v, k_I, M_w) moving at v.
@@ -9,7 +12,68 @@ Symbols are those of the text.  Purely illustrative: lengths are not to scale.
 
 from __future__ import annotations
 
+from typing import Any, Callable, Sequence
+
 import numpy as np
+from numpy.typing import NDArray
+
+from .planes import PLANE_LABELS
+
+#: one curve of a panel figure: (label, complex values, matplotlib keyword arguments)
+Curve = tuple[str, NDArray, dict[str, Any]]
+PARTS: tuple[tuple[str, Callable], ...] = (("real part", np.real), ("imaginary part", np.imag),
+                                           ("modulus", np.abs))
+
+
+def complex_panels(x: NDArray, curves: dict[str, Sequence[Curve]], unit: str, scale: float,
+                   xlabel: str, title: str | None = None, vlines: Sequence[float] = (),
+                   quantity: dict[str, str] | None = None):
+    """Real part, imaginary part and modulus (rows) of complex curves per plane (columns).
+
+    ``curves[plane]`` lists (label, values, plot kwargs) over ``x``; values are
+    multiplied by ``scale`` and shown in ``unit``; ``quantity[plane]`` names what
+    is plotted in the axis labels; ``vlines`` marks positions (e.g. the joints).
+    Returns the figure.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8.5), sharex=True)
+    for col, plane in enumerate(("in", "out")):
+        q = (quantity or {}).get(plane, "")
+        for row, (part, fn) in enumerate(PARTS):
+            ax = axes[row, col]
+            for label, y, kw in curves[plane]:
+                ax.plot(x, fn(np.asarray(y)) * scale, label=label, **kw)
+            for xv in vlines:
+                ax.axvline(xv, c="gray", lw=0.8, ls=":")
+            ax.set_ylabel(f"{part} {q} [{unit}]".replace("  ", " "))
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+            ax.set_title(f"({'abcdef'[2 * row + col]}) {part}, {PLANE_LABELS[plane]}", fontsize=9)
+        axes[2, col].set_xlabel(xlabel)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def example_panels(ex, what: str, unit: str, scale: float, title: str | None = None):
+    """Figure 2 (``what = 'force'``) or 3 (``'displacement'``) of a run of the example.
+
+    Both vehicles per plane; the displacement panels add the seismic part alone.
+    ``ex`` is an :class:`~pviaduct_lite.example.Example`.
+    """
+    if what not in ("force", "displacement"):
+        raise ValueError(f"what = {what!r}; use 'force' or 'displacement'")
+    curves: dict[str, list[Curve]] = {}
+    for plane, r in ex.planes.items():
+        curves[plane] = [(lab, getattr(r.models[m], what), dict(ls=ls, marker=".", ms=3))
+                         for m, ls, lab in (("mass", "-", "moving mass"), ("mss", "--", "MSS"))]
+        if what == "displacement":
+            curves[plane].append(("seismic only", r.seismic, dict(ls=":", color="gray")))
+    q = {"in": "f" if what == "force" else "u_z", "out": "f" if what == "force" else "u_y"}
+    return complex_panels(ex.x, curves, unit, scale, "vehicle position x = v tau [m]", title,
+                          quantity=q)
 
 
 def _spring(ax, x0, y0, x1, y1, n=6, width=0.12, **kw):

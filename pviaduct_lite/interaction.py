@@ -9,7 +9,8 @@ in-plane, +y out-of-plane), the contact displacement is
     w_k = s_k + sum_j c[j, k] f_j        (eq. 7, 11)
 
 with s_k the seismic contact displacement and c[j, k] the k-th coefficient of
-the contact response to the unit load component j (:mod:`pviaduct_lite.unit_loads`).
+the contact response to the unit load component j (:mod:`pviaduct_lite.frequency_integral`;
+the assembly of eqs. 7-11 is :mod:`pviaduct_lite.coupling`).
 A linearised contact spring k_c (default rigid) adds z_k = w_k + f_k / k_c for
 the body in contact.  Newton's law, accelerations being total time
 derivatives along the path (d^2/dt^2 -> -omega_k^2):
@@ -39,25 +40,6 @@ class InteractionError(np.linalg.LinAlgError):
     """The truncated interaction system is singular or too ill-conditioned."""
 
 
-def harmonics_for(n_harmonics: int, n_samples: int) -> NDArray:
-    """Harmonic indices j used with ``n_samples`` contact samples per span.
-
-    |j| <= N while 2N + 1 <= n_samples; N = n_samples/2 (the paper: N = 30 with
-    60 samples) uses the n_samples harmonics -N..N-1 a DFT of n_samples samples
-    resolves (the Nyquist harmonic once).  Larger N is an error.
-    """
-    N = int(n_harmonics)
-    if N < 0:
-        raise ValueError(f"n_harmonics = {N} must be >= 0")
-    if 2 * N + 1 <= n_samples:
-        return np.arange(-N, N + 1)
-    if 2 * N == n_samples:
-        return np.arange(-N, N)
-    raise ValueError(
-        f"n_harmonics = {N} is larger than the {n_samples} contact samples per span allow "
-        f"(N <= {n_samples // 2}); sample more often (smaller dt_elements) or lower N")
-
-
 @dataclass
 class Interaction:
     """Solution of one vehicle model in one plane (SI units)."""
@@ -71,7 +53,8 @@ class Interaction:
 
 
 def suspension_compliance(p: Parameters, omega: NDArray) -> NDArray:
-    """C(omega) = 1/k_I + 1/(k_II + i eta_v omega), m/N (MODEL.md)."""
+    """C(omega) = 1/k_I + 1/(k_II + i eta_v omega), m/N: the lower spring in series with
+    the upper spring and its parallel damper (eqs. 5-6; "The model" page)."""
     return 1.0 / p.k_I + 1.0 / (p.k_II + 1j * p.eta_v * np.asarray(omega))
 
 

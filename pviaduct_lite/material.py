@@ -20,7 +20,7 @@ Modulus = Callable[[ArrayLike], NDArray[np.complex128]]
 
 def cole_cole(omega: ArrayLike, E_inf: float, beta: float, alpha: float,
               eta: float) -> NDArray[np.complex128]:
-    r"""Cole-Cole Young's modulus (Table 1; MODEL.md "Material").
+    r"""Cole-Cole Young's modulus (Table 1; "The model" page, material).
 
     .. math:: E(\omega) = E_\infty\left[1 - \frac{1-\beta}{1 + (i\omega\eta)^\alpha}\right]
 
@@ -85,7 +85,7 @@ def cole_cole_modulus(p) -> Modulus:
 
 
 def shear_modulus(E: ArrayLike, nu: float) -> NDArray[np.complex128]:
-    """G = E / (2 (1 + nu)) of an isotropic material (MODEL.md)."""
+    """G = E / (2 (1 + nu)) of an isotropic material (beam and pier alike)."""
     return np.asarray(E) / (2.0 * (1.0 + nu))
 
 

@@ -1,7 +1,7 @@
 """One place for every input of the model.
 
 The defaults are the paper's numerical example (Tables 1 and 2, Section III) and
-the defaults that MODEL.md adds where the paper is silent; they are read from
+the defaults that the book's page "The model" adds where the paper is silent; they are read from
 ``data/paper.json`` and nowhere else.  All values are SI (m, kg, s, N, Pa, Hz),
 except the wave azimuth ``theta_s`` which is in degrees.
 
@@ -77,7 +77,7 @@ class Parameters:
     mu_s: float
     nu_s: float
     rho_s: float
-    # springs at the pier top (Table 2; MODEL.md's mapping to degrees of freedom)
+    # springs at the pier top (Table 2; the mapping to dofs of "The model")
     k_bb_ux: float
     k_bb_uz: float
     k_bb_ry: float
@@ -96,7 +96,7 @@ class Parameters:
     k_rp_rx: float
     k_rp_uy: float
     k_rp_rz: float
-    # seismic wave (MODEL.md defaults)
+    # seismic wave (defaults of "The model"; the paper is silent)
     f_s: float
     theta_s: float
     Gamma_a: float
@@ -119,7 +119,7 @@ class Parameters:
     # ------------------------------------------------------------------ build
     @classmethod
     def paper(cls) -> "Parameters":
-        """The paper's numerical example with MODEL.md's defaults (from data/)."""
+        """The paper's numerical example with the defaults of "The model" (from data/)."""
         return cls.from_mapping(default_values())
 
     @classmethod

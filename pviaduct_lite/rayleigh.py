@@ -3,7 +3,7 @@
 Speeds in m/s.  With z up, the half-space z <= 0 and the time factor
 e^{i(omega t - k x)}, the free-surface motion of a Rayleigh wave is
 u_z = Gamma_a, u_h = +i chi_R Gamma_a (retrograde ellipse), where u_h is the
-horizontal displacement along the propagation direction (MODEL.md).
+horizontal displacement along the propagation direction ("The model" page).
 
 References: Viktorov (1967), ch. 1; Graff (1975), sec. 6.3.
 """
@@ -118,25 +118,73 @@ def rayleigh_wave(p: Parameters) -> RayleighWave:
     return RayleighWave(c_S=c_S, c_P=c_P, c_R=c_R, chi_R=surface_ratio(c_R, c_S, c_P))
 
 
-def seismic_wavenumber(p: Parameters, omega: float | None = None) -> float:
-    """k_s = (omega_s / c_R) cos(theta_s), rad/m: the trace wavenumber along x."""
-    w = p.omega_s if omega is None else omega
-    return w / rayleigh_wave(p).c_R * math.cos(math.radians(p.theta_s))
+@dataclass(frozen=True)
+class SeismicTrace:
+    """The Rayleigh wave as the viaduct sees it along x (chapter 4, "The model").
 
+    Built once per run by :func:`seismic_trace` and passed to every solver that
+    needs the seismic input, so the Rayleigh equation is solved once.
 
-def base_motion(p: Parameters, plane: str, omega: float | None = None) -> np.ndarray:
-    """Complex amplitudes of the pier-base dofs of cell 0 (MODEL.md "Seismic wave").
-
-    in-plane (u_x, u_z, theta_y) = (i chi_R Gamma_a cos theta_s, Gamma_a, 0);
-    out-of-plane (u_y, theta_x, theta_z) = (i chi_R Gamma_a sin theta_s, 0, 0).
-    Pier n adds the phase e^{-i k_s n L}.  ``omega`` does not change the
-    amplitudes (non-dispersive half-space); it is accepted for symmetry.
+    Attributes
+    ----------
+    wave : RayleighWave
+        Speeds and surface ratio of the half-space.
+    omega : float
+        Seismic angular frequency omega_s, rad/s.
+    k : float
+        Trace wavenumber along the viaduct, k_s = (omega_s / c_R) cos theta_s, rad/m.
+    theta_s : float
+        Azimuth of propagation, degrees (0 = along +x).
+    Gamma_a : float
+        Vertical free-surface amplitude, m.
+    v : float
+        Vehicle speed, m/s (for the phase rate psi' seen by the vehicle).
     """
-    w = rayleigh_wave(p)
-    th = math.radians(p.theta_s)
-    uh = 1j * w.chi_R * p.Gamma_a
-    if plane == "in":
-        return np.array([uh * math.cos(th), p.Gamma_a, 0.0], dtype=complex)
-    if plane == "out":
-        return np.array([uh * math.sin(th), 0.0, 0.0], dtype=complex)
-    raise ValueError(f"plane = {plane!r} is not allowed; use 'in' or 'out'")
+
+    wave: RayleighWave
+    omega: float
+    k: float
+    theta_s: float
+    Gamma_a: float
+    v: float
+
+    @property
+    def psi_dot(self) -> float:
+        """psi' = omega_s - k_s v: the rate of the wave's phase at the moving contact, rad/s."""
+        return self.omega - self.k * self.v
+
+    def at(self, omega: float) -> "SeismicTrace":
+        """The same wave (direction, amplitude, half-space) at another frequency, rad/s."""
+        w = float(omega)
+        if not (w > 0 and math.isfinite(w)):
+            raise ValueError(f"omega = {w} is outside the allowed range 0 < omega < inf (rad/s)")
+        k = w / self.wave.c_R * math.cos(math.radians(self.theta_s))
+        return SeismicTrace(wave=self.wave, omega=w, k=k, theta_s=self.theta_s,
+                            Gamma_a=self.Gamma_a, v=self.v)
+
+    def base(self, plane: str) -> np.ndarray:
+        """Complex amplitudes of the pier-base dofs of cell 0 (pier at x = 0).
+
+        in-plane (u_x, u_z, theta_y) = (i chi_R Gamma_a cos theta_s, Gamma_a, 0);
+        out-of-plane (u_y, theta_x, theta_z) = (i chi_R Gamma_a sin theta_s, 0, 0).
+        The amplitudes do not depend on omega (a non-dispersive half-space).
+        """
+        th = math.radians(self.theta_s)
+        uh = 1j * self.wave.chi_R * self.Gamma_a
+        if plane == "in":
+            return np.array([uh * math.cos(th), self.Gamma_a, 0.0], dtype=complex)
+        if plane == "out":
+            return np.array([uh * math.sin(th), 0.0, 0.0], dtype=complex)
+        raise ValueError(f"plane = {plane!r} is not allowed; use 'in' or 'out'")
+
+    def base_at(self, plane: str, x: float | np.ndarray) -> np.ndarray:
+        """Base amplitudes of a pier at x (m): base(plane) e^{-i k_s x}, shape (..., 3)."""
+        ph = np.exp(-1j * self.k * np.asarray(x, float))
+        return ph[..., None] * self.base(plane)
+
+
+def seismic_trace(p: Parameters, omega: float | None = None) -> SeismicTrace:
+    """The trace of the Rayleigh wave of ``p`` along the viaduct (omega default 2 pi f_s)."""
+    trace = SeismicTrace(wave=rayleigh_wave(p), omega=p.omega_s, k=math.nan,
+                         theta_s=p.theta_s, Gamma_a=p.Gamma_a, v=p.v)
+    return trace.at(p.omega_s if omega is None else omega)

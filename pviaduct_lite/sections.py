@@ -1,6 +1,6 @@
 """Cross-section constants of the beam (rectangle) and the pier (circle).
 
-SI units: m, m^2, m^4.  MODEL.md "Members".
+SI units: m, m^2, m^4.  "The model" page, members.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """Steady-state response of the infinite viaduct to the harmonic Rayleigh wave (eqs. 1-2).
 
-The base of pier n moves as u_g e^{i(omega_s t - k_s n L)} (MODEL.md), so the
+The base of pier n moves as u_g e^{i(omega_s t - k_s n L)} (the trace of the
+Rayleigh wave, :class:`~pviaduct_lite.rayleigh.SeismicTrace`), so the
 response is Floquet-periodic with k = k_s: Phi^(n) = Phi e^{-i k_s n L} (eq. 2),
 and one cell solve D(omega_s, k_s) u = -D_fg u_g gives it everywhere.
 Displacements in m, rotations in rad, forces in N, moments in N m.
@@ -14,11 +15,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import elements
-from .cell import DOF_NAMES, _BEAM, _PIER, Cell, build_cell, check_plane
+from .cell import Cell, build_cell
 from .floquet import FloquetSolver
-from .material import Modulus
+from .material import Modulus, shear_modulus
 from .parameters import Parameters
-from .rayleigh import base_motion, rayleigh_wave
+from .planes import check_plane
+from .rayleigh import SeismicTrace, seismic_trace
 
 
 @dataclass
@@ -38,8 +40,8 @@ class CellResponse:
 
     def _member(self, which: str, s: ArrayLike, quantity: str) -> NDArray:
         c, p = self.cell, self.cell.params
-        spec = _BEAM[c.plane] if which == "beam" else _PIER[c.plane]
-        length, n_el = (p.L, p.n_beam) if which == "beam" else (p.L_d, p.n_pier)
+        mem = c.spec.member(which)
+        length, n_el = mem.length(p), mem.n_elements(p)
         dof = c.beam_dof if which == "beam" else c.pier_dof
         sec = c.beam_section if which == "beam" else c.pier_section
         s = np.atleast_1d(np.asarray(s, dtype=float))
@@ -47,7 +49,7 @@ class CellResponse:
             raise ValueError(f"position outside the {which} (0 .. {length} m)")
         e, t = self._locate(s, length, n_el)
         h = length / n_el
-        ax, w, phi, sign, kind = spec
+        ax, w, phi, sign, kind = mem.axial, mem.w, mem.phi, mem.sign, mem.axial_kind
         Es = complex(c.modulus(self.omega))
         if quantity in (w, phi, "moment", "shear"):
             idx = np.stack([dof(e, w), dof(e, phi), dof(e + 1, w), dof(e + 1, phi)], -1)
@@ -57,7 +59,7 @@ class CellResponse:
                 return np.sum(N * ue, -1)
             if quantity == phi:
                 return sign * np.sum(dN * ue, -1)
-            I = (sec.I_bend_in if c.plane == "in" else sec.I_bend_out)
+            I = mem.bending_inertia(sec)
             if quantity == "moment":       # M = E I w'' (sagging positive for w up)
                 return Es * I * np.sum(d2N * ue, -1)
             # V = dM/ds = E I w''' of the cubic: constant in an element
@@ -69,7 +71,7 @@ class CellResponse:
             ue = self.u[idx]
             if quantity == ax:
                 return np.sum(N * ue, -1)
-            stiff = Es * sec.A if kind == "bar" else Es / (2 * (1 + p.nu)) * sec.J
+            stiff = Es * sec.A if kind == "bar" else shear_modulus(Es, p.nu) * sec.J
             return stiff * np.sum(dN * ue, -1)   # N = EA u' or T = GJ theta'
         known = (w, phi, ax, "moment", "shear", "axial")
         raise ValueError(f"quantity = {quantity!r} is not available on the {which} "
@@ -101,7 +103,7 @@ class CellResponse:
     def node(self, name: str) -> NDArray:
         """The 3 dofs (DOF_NAMES order) of 'A' (beam node 0), 'B' (beam end) or 'P' (pier top)."""
         c = self.cell
-        first = DOF_NAMES[c.plane][0]
+        first = c.spec.dofs[0]
         i = {"A": c.beam_dof(0, first), "B": c.beam_dof(c.n_beam, first),
              "P": c.pier_dof(c.n_pier, first), "G": c.pier_dof(0, first)}[name]
         return self.u[i + np.arange(3)]
@@ -114,42 +116,42 @@ class CellResponse:
         return np.exp(-1j * self.k * self.cell.params.L) * self.node("A") - self.node("B")
 
 
-def seismic_response(p: Parameters, plane: str, omega: float | None = None,
-                     modulus: Modulus | None = None,
+def seismic_response(p: Parameters, plane: str, trace: SeismicTrace | None = None,
+                     modulus: Modulus | None = None, cell: Cell | None = None,
                      solver: FloquetSolver | None = None) -> CellResponse:
-    """Steady-state response of the cell to the Rayleigh wave (eqs. 1-2, MODEL.md).
+    """Steady-state response of the cell to the Rayleigh wave (eqs. 1-2).
 
     Parameters
     ----------
     p : Parameters
         Inputs; the wave is given by f_s, theta_s, Gamma_a and the soil data.
     plane : {'in', 'out'}
-    omega : float, optional
-        Angular frequency in rad/s (default 2 pi f_s); k_s = (omega/c_R) cos theta_s.
+    trace : SeismicTrace, optional
+        The wave along the viaduct (default :func:`~pviaduct_lite.rayleigh.seismic_trace`
+        of ``p``); its omega and k_s = (omega/c_R) cos theta_s are the Floquet pair.
     modulus : callable, optional
-        Complex Young's modulus E(omega) (default Cole-Cole).
+        Complex Young's modulus E(omega) (default Cole-Cole); ignored if a cell
+        or solver is given.
+    cell : Cell, optional
+        The assembled cell of this plane (built once per run and shared).
     solver : FloquetSolver, optional
         Reused solver (its cell fixes p's geometry and modulus).
     """
     check_plane(plane)
-    w = p.omega_s if omega is None else float(omega)
-    if not w > 0:
-        raise ValueError(f"omega = {w} must be > 0 rad/s")
+    trace = seismic_trace(p) if trace is None else trace
     if solver is None:
-        solver = FloquetSolver(build_cell(p, plane, modulus))
-    wave = rayleigh_wave(p)
-    k_s = w / wave.c_R * np.cos(np.radians(p.theta_s))
-    u = solver.solve(w, k_s, None, base_motion(p, plane))
-    return CellResponse(cell=solver.cell, u=u, omega=w, k=k_s)
+        solver = FloquetSolver(cell if cell is not None else build_cell(p, plane, modulus))
+    u = solver.solve(trace.omega, trace.k, None, trace.base(plane))
+    return CellResponse(cell=solver.cell, u=u, omega=trace.omega, k=trace.k)
 
 
 def midspan_sweep(p: Parameters, plane: str, f: ArrayLike,
                   modulus: Modulus | None = None) -> NDArray:
     """Complex transverse midspan displacement (m) of the cell's beam for each
     seismic frequency in ``f`` (Hz), the wave's direction and amplitude fixed."""
-    from .cell import TRANSVERSE
-
-    solver = FloquetSolver(build_cell(p, plane, modulus))
-    q = TRANSVERSE[plane]
-    return np.array([seismic_response(p, plane, 2 * np.pi * fi, solver=solver)
+    cell = build_cell(p, plane, modulus)
+    solver = FloquetSolver(cell)
+    q = cell.spec.transverse
+    trace = seismic_trace(p)
+    return np.array([seismic_response(p, plane, trace.at(2 * np.pi * fi), solver=solver)
                      .beam_local(p.L / 2, q)[0] for fi in np.asarray(f, float)])

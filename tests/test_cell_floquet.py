@@ -6,8 +6,10 @@ import scipy.sparse.linalg as spla
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
-from pviaduct_lite import bands, brute_force, floquet
-from pviaduct_lite.cell import DOF_NAMES, build_cell, springs
+from pviaduct_lite import bands, floquet
+from pviaduct_lite.references import brute_force
+from pviaduct_lite.cell import build_cell, springs
+from pviaduct_lite.planes import DOF_NAMES
 from pviaduct_lite.parameters import Parameters
 
 EPS = np.finfo(float).eps

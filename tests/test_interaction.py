@@ -9,9 +9,11 @@ import pytest
 from numpy.testing import assert_allclose
 
 from pviaduct_lite import Parameters
-from pviaduct_lite.interaction import (InteractionError, harmonics_for, solve_interaction,
-                                       suspension_compliance)
-from pviaduct_lite.vehicle import fourier_samples, series, vehicle_response
+from pviaduct_lite.coupling import vehicle_response
+from pviaduct_lite.interaction import InteractionError, solve_interaction, suspension_compliance
+from pviaduct_lite.planes import PLANES
+from pviaduct_lite.rayleigh import seismic_trace
+from pviaduct_lite.sampling import fourier_samples, harmonics_for, series
 
 # a coarse frequency grid: the checks compare solutions computed on the same grid
 P = Parameters.paper().replace(n_freq=3001)
@@ -20,11 +22,8 @@ P = Parameters.paper().replace(n_freq=3001)
 @pytest.fixture(scope="module")
 def system():
     r = vehicle_response(P, "in")
-    j, psi, t = r.models["mass"].interaction.j, r.psi_dot, r.t
-    wk = 2 * np.pi * j * P.v / P.L + psi
-    s_hat = fourier_samples(r.seismic, t, psi, P.v, P.L, j)
-    c = np.stack([fourier_samples(r.contact.chi[:, i], t, psi, P.v, P.L, j) for i in range(len(j))])
-    return r, j, wk, s_hat, c
+    # the Fourier data of eq. 7, carried by the result (s_k, c[j, k], omega_k)
+    return r, r.j, r.omega_k, r.s_hat, r.c
 
 
 def test_harmonics_for():
@@ -105,20 +104,31 @@ def test_singular_system_is_reported(system):
 
 
 def test_example_cli_small(tmp_path):
+    """The CLI's payload obeys Newton's law for the moving mass: from the written force
+    and displacement samples alone, M z'' + f = 0 at every sample (z'' by the path series
+    of the 60 samples, exact for the 60 harmonics the run used); and it holds the
+    harmonics it says."""
     out = tmp_path / "ex.json"
     r = subprocess.run([sys.executable, "-m", "pviaduct_lite", "example", "--json", str(out),
-                        "--param", "n_freq=1201", "--param", "n_harmonics=10"],
+                        "--param", "n_freq=1201", "--param", "n_harmonics=30"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     d = json.loads(out.read_text())
+    q = P.replace(n_freq=1201)
     assert d["parameters"]["n_freq"] == 1201
-    assert len(d["x"]) == 60 and d["x"][0] == 0.0
-    for m in ("mass", "mss"):
-        for plane in ("in", "out"):
-            assert len(d[m][plane]["force"]) == 60 and len(d[m][plane]["displacement"]) == 60
-            assert len(d[m][plane]["coefficients"]) == 21
-    assert set(d["joint"]) == {"in", "out"} and "u_z" in d["joint"]["in"]
-    assert d["seconds"] > 0
+    x = np.array(d["x"])
+    t = x / q.v
+    for plane in ("in", "out"):
+        j = np.array(d["mass"][plane]["harmonics"])
+        assert_allclose(j, np.arange(-30, 30))
+        f = np.array(d["mass"][plane]["force"]) @ [1, 1j]
+        w = np.array(d["mass"][plane]["displacement"]) @ [1, 1j]
+        psi = seismic_trace(q).psi_dot
+        wk = 2 * np.pi * j * q.v / q.L + psi
+        zdd = series(-wk**2 * fourier_samples(w, t, psi, q.v, q.L, j), j, t, psi, q.v, q.L)
+        # the same tolerance as test_newton_pointwise: round-off of two 60-point transforms
+        assert np.abs(q.M * zdd + f).max() < 1e-9 * np.abs(f).max(), plane
+    assert set(d["joint"]["in"]) == {"ux", "uz", "ry"}
 
 
 def test_example_cli_rejects_bad_input(tmp_path):
@@ -133,15 +143,14 @@ def test_example_cli_rejects_bad_input(tmp_path):
 def weight_on_decoupled_spans():
     """The weight family of both vehicles on decoupled simply supported spans
     (Kelvin-Voigt c = 2e-3 s), and the span data of the classical references."""
-    from pviaduct_lite.limits import decoupled_spans
+    from pviaduct_lite.references.limits import decoupled_spans
     from pviaduct_lite.material import kelvin_voigt
-    from pviaduct_lite.sections import beam_section
 
     c = 2e-3
     q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
                         bearing=1e14, pier_radius=40.0)
     r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, c))
-    bs = beam_section(q.w_b, q.h_b)
+    bs = PLANES["in"].beam.section(q)
     span = dict(L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A, v=q.v, c=c, g=q.g,
                 dt=q.L / q.v / 60)
     return q, r, span
@@ -152,13 +161,13 @@ def test_weight_on_decoupled_spans_matches_the_classical_moving_mass(weight_on_d
     # supported spans, the periodic steady state of a rigidly attached mass is the
     # single-span solution from rest: each span is at rest when the mass arrives
     # and the mass has no state of its own.  The classical reference integrates the
-    # modal equations in time (pviaduct_lite.classical, w positive downward).
+    # modal equations in time (pviaduct_lite.references.modal_vehicles, w positive downward).
     # Tolerance: the support flexibility (~1e-5) and the N = 30 truncation of the
     # force series, whose impulses at the kinks of the path are smeared (~1e-3).
-    from pviaduct_lite import classical
+    from pviaduct_lite.references import modal_vehicles
 
     q, r, span = weight_on_decoupled_spans
-    cm = classical.moving_mass(**span, M=q.M, n_modes=60)
+    cm = modal_vehicles.moving_mass(**span, M=q.M, n_modes=60)
     w_classical = -np.interp(r.x, cm["x"], cm["w"])          # to z up
     w = r.weight["mass"].displacement
     assert np.abs(w.imag).max() < 1e-9 * np.abs(w_classical).max()   # a real load
@@ -171,19 +180,18 @@ def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state(
         weight_on_decoupled_spans):
     # the MSS carries its own state from span to span: its periodic steady state on a
     # row of decoupled spans is the classical span started from the fixed point of the
-    # span-to-span map (classical.moving_sprung_mass_periodic).  The wheel mass is small,
+    # span-to-span map (references.span_chains.moving_sprung_mass_periodic).  The wheel mass is small,
     # so the kinks' impulses are 9x smaller than for the moving mass and the N = 29
     # truncation costs ~1e-4: 1e-3 (a span from rest instead differs by ~5 %).
-    from pviaduct_lite import classical
+    from pviaduct_lite.references import span_chains
 
     q, r, span = weight_on_decoupled_spans
-    cl = classical.moving_sprung_mass_periodic(**span, M_w=q.M_w, M_v=q.M_v, k_I=q.k_I,
+    cl = span_chains.moving_sprung_mass_periodic(**span, M_w=q.M_w, M_v=q.M_v, k_I=q.k_I,
                                                k_II=q.k_II, eta_v=q.eta_v, n_modes=30)
     w_cl = -np.interp(r.x, cl["x"], cl["w"])
     w = r.weight["mss"].displacement.real
     assert np.abs(w - w_cl).max() < 1e-3 * np.abs(w_cl).max()
     # suspension force: classical f_V is a compression (positive down) = -g_hat series
-    from pviaduct_lite.vehicle import series
     it = r.weight["mss"].interaction
     g = series(it.g_hat, it.j, r.t, 0.0, q.v, q.L).real
     fV = -np.interp(r.x, cl["x"], cl["f_V"])

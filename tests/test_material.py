@@ -1,5 +1,7 @@
 """Complex moduli: Cole-Cole limits, symmetry, passivity, Zener limit, dispersion."""
 
+import math
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -99,8 +101,16 @@ def test_elastic_and_kelvin_voigt():
 
 
 def test_cole_cole_modulus_of_parameters():
+    """The modulus of the paper's Parameters against closed forms written out by hand
+    (Table 1: E_inf = 40 GPa, beta = 0.58, alpha = 0.18, eta = 1 ms): E(0) = beta E_inf
+    = 23.2 GPa, and at omega eta = 1, (i omega eta)^alpha = cos(pi alpha/2) + i sin(pi alpha/2)
+    (principal branch), so E = E_inf [1 - (1 - beta) / (1 + e^{i pi alpha/2})]."""
     E = material.cole_cole_modulus(P)
-    assert_allclose(E(W), cc(W), rtol=0)
+    assert E(0.0) == pytest.approx(0.58 * 4.0e10, rel=1e-15)
+    z = complex(math.cos(math.pi * 0.18 / 2), math.sin(math.pi * 0.18 / 2))
+    ref = 4.0e10 * (1 - 0.42 / (1 + z))
+    # two roundings of the same complex power: 1e-15
+    assert_allclose(E(1.0 / 1e-3), ref, rtol=1e-14)
 
 
 def test_shear_modulus():

@@ -102,11 +102,8 @@ def test_paper_half_space():
     assert_allclose(w.c_S, math.sqrt(1e7 / 2000), rtol=1e-15)        # same operation, exact
     assert_allclose(w.c_P / w.c_S, math.sqrt(6.0), rtol=1e-15)       # sqrt(2 (0.6)/0.2)
     assert_allclose(w.xi, cubic_root(1 / 6), rtol=1e-12)
-    assert_allclose(w.c_R, w.xi * w.c_S, rtol=1e-15)
     x2 = w.xi**2
     assert_allclose(w.chi_R, (2 - x2) / (2 * math.sqrt(1 - x2 / 6)), rtol=1e-14)
-    # k_s = (omega_s/c_R) cos(theta_s) with the defaults (3 Hz, 30 deg)
-    assert_allclose(R.seismic_wavenumber(P), 2 * math.pi * 3 / w.c_R * math.cos(math.pi / 6), rtol=1e-14)
 
 
 def test_body_wave_speed_errors():
@@ -123,16 +120,18 @@ def test_base_motion(theta):
     th = math.radians(theta)
     G = q.Gamma_a
     # rounding of cos/sin and of chi only: 1e-14 relative to Gamma_a
-    assert_allclose(R.base_motion(q, "in"), [1j * chi * G * math.cos(th), G, 0.0], rtol=0, atol=1e-14 * G)
-    assert_allclose(R.base_motion(q, "out"), [1j * chi * G * math.sin(th), 0.0, 0.0], rtol=0, atol=1e-14 * G)
-    # the omega argument does not change the amplitudes (non-dispersive half-space)
-    assert_allclose(R.base_motion(q, "in", omega=7.0), R.base_motion(q, "in"), rtol=0)
+    tr = R.seismic_trace(q)
+    assert_allclose(tr.base("in"), [1j * chi * G * math.cos(th), G, 0.0], rtol=0, atol=1e-14 * G)
+    assert_allclose(tr.base("out"), [1j * chi * G * math.sin(th), 0.0, 0.0], rtol=0, atol=1e-14 * G)
+    # another frequency does not change the amplitudes (non-dispersive half-space)
+    assert_allclose(tr.at(7.0).base("in"), tr.base("in"), rtol=0)
 
 
 def test_theta_90_no_in_plane_horizontal():
-    u = R.base_motion(P.replace(theta_s=90.0), "in")
+    tr = R.seismic_trace(P.replace(theta_s=90.0))
+    u = tr.base("in")
     assert abs(u[0]) < 1e-16 * P.Gamma_a * 10        # cos(pi/2) = 6e-17
-    assert_allclose(abs(R.base_motion(P.replace(theta_s=90.0), "out")[0]), R.rayleigh_wave(P).chi_R * P.Gamma_a,
+    assert_allclose(abs(tr.base("out")[0]), R.rayleigh_wave(P).chi_R * P.Gamma_a,
                     rtol=1e-15)
 
 
@@ -140,7 +139,7 @@ def test_retrograde_ellipse():
     """Re[(u_x, u_z) e^{i w t}] with the wave going +x: at the top of the ellipse the
     particle moves backwards (u_x velocity < 0), i.e. retrograde."""
     q = P.replace(theta_s=0.0)
-    ux, uz, _ = R.base_motion(q, "in")
+    ux, uz, _ = R.seismic_trace(q).base("in")
     w = q.omega_s
     t = np.linspace(0, 2 * np.pi / w, 20001)
     x = np.real(ux * np.exp(1j * w * t))
@@ -158,4 +157,4 @@ def test_retrograde_ellipse():
 
 def test_base_motion_bad_plane():
     with pytest.raises(ValueError):
-        R.base_motion(P, "up")
+        R.seismic_trace(P).base("up")

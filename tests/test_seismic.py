@@ -8,11 +8,13 @@ import scipy.linalg as sla
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq, minimize_scalar
 
-from pviaduct_lite import bands, brute_force, floquet, seismic
-from pviaduct_lite.cell import DOF_NAMES, build_cell
+from pviaduct_lite import bands, floquet, seismic
+from pviaduct_lite.cell import build_cell
 from pviaduct_lite.material import cole_cole_modulus
 from pviaduct_lite.parameters import Parameters
-from pviaduct_lite.rayleigh import base_motion, rayleigh_wave
+from pviaduct_lite.planes import DOF_NAMES
+from pviaduct_lite.rayleigh import rayleigh_wave, seismic_trace
+from pviaduct_lite.references import brute_force
 
 EPS = np.finfo(float).eps
 P = Parameters.paper()
@@ -277,7 +279,7 @@ def test_resonance_where_trace_line_crosses_a_band(plane, lo, hi):
     s = floquet.FloquetSolver(build_cell(P, plane))
     E = cole_cole_modulus(P)
     c_R = rayleigh_wave(P).c_R
-    amp = lambda f: -abs(seismic.seismic_response(P, plane, 2 * np.pi * f, solver=s)  # noqa: E731
+    amp = lambda f: -abs(seismic.seismic_response(P, plane, seismic_trace(P, 2 * np.pi * f), solver=s)  # noqa: E731
                          .beam_local(P.L / 2, TRANS[plane])[0])
     peak = minimize_scalar(amp, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6}).x
     cell = s.cell
@@ -302,7 +304,7 @@ def test_resonance_where_trace_line_crosses_a_band(plane, lo, hi):
 
 def test_seismic_errors():
     with pytest.raises(ValueError):
-        seismic.seismic_response(P, "in", omega=0.0)
+        seismic.seismic_response(P, "in", seismic_trace(P, 0.0))
     with pytest.raises(ValueError):
         seismic.seismic_response(P, "vertical")
     with pytest.raises(ValueError):
@@ -317,7 +319,7 @@ def test_ring_forced_response_equals_cell(plane, f):
     p = P
     c = build_cell(p, plane)
     w = 2 * np.pi * f
-    ug = base_motion(p, plane) + np.array([0.0, 0.003, 0.0])   # any base motion will do
+    ug = seismic_trace(p).base(plane) + np.array([0.0, 0.003, 0.0])   # any base motion will do
     N, m = 5, 2
     k = 2 * np.pi * m / (N * p.L)
     u_ring = brute_force.ring_forced_response(p, plane, N, m, w, ug)

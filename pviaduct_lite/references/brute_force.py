@@ -1,10 +1,11 @@
 """Brute-force models of many spans assembled without the Floquet transform.
 
-Independent checks of :mod:`pviaduct_lite.cell` and :mod:`pviaduct_lite.floquet`:
+Independent checks of :mod:`pviaduct_lite.cell` and :mod:`pviaduct_lite.floquet`
+(chapters 3 and 4):
 these functions number every node of every span globally and add each spring
 of Table 2 between its own two nodes, so the Floquet reduction (ghost node,
-phase e^{ikL}) is not used anywhere.  Only the element matrices and the spring
-table are shared.
+phase e^{ikL}) is not used anywhere.  Only the element blocks of the members
+(:func:`~pviaduct_lite.cell.member_blocks`) and the spring table are shared.
 
 * :func:`ring_eigenfrequencies`: N spans closed into a ring (B_{N-1} tied to
   A_0 and P_0), real modulus.  Its eigenfrequencies are the Floquet bands at
@@ -21,13 +22,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from . import elements
-from .eigen import lowest_frequencies
-from .cell import DOF_NAMES, _BEAM, _PIER, check_plane, springs
-from .material import Modulus, cole_cole_modulus
-from .parameters import Parameters
-from .rayleigh import base_motion, rayleigh_wave
-from .sections import beam_section, circle_section
+from ..cell import member_blocks, springs
+from ..eigen import lowest_frequencies
+from ..material import Modulus, cole_cole_modulus
+from ..parameters import Parameters
+from ..planes import check_plane, get_plane
+from ..rayleigh import SeismicTrace, seismic_trace
 
 
 class _Chain:
@@ -50,39 +50,25 @@ class _Chain:
 def _assemble(p: Parameters, plane: str, n_spans: int, ring: bool, E: complex,
               extra_pier: bool = False):
     """Global K (at modulus E) and M, spring list handled explicitly."""
-    names = DOF_NAMES[plane]
-    G = E / (2 * (1 + p.nu))
+    pl = get_plane(plane)
     net = _Chain(p, n_spans, extra_pier)
-    bs, ps = beam_section(p.w_b, p.h_b), circle_section(p.R_d)
     r_, c_, k_, m_ = [], [], [], []
 
     def put(idx, Ke, Me):
         rr, cc = np.meshgrid(idx, idx, indexing="ij")
         r_.append(rr.ravel()); c_.append(cc.ravel()); k_.append(np.ravel(Ke)); m_.append(np.ravel(Me))
 
-    def member(node0, n_el, length, sec, spec, I):
-        ax, w, phi, sign, kind = spec
-        h = length / n_el
-        Ka, Ma = (elements.bar(E * sec.A, p.rho * sec.A, h) if kind == "bar"
-                  else elements.torsion(G * sec.J, p.rho * sec.I_p, h))
-        Kb, Mb = elements.bending(E * I, p.rho * sec.A, h, sign)
-        ia, iw, ip = names.index(ax), names.index(w), names.index(phi)
-        for e in range(n_el):
-            a, b = node0(e), node0(e + 1)
-            put([a + ia, b + ia], Ka, Ma)
-            put([a + iw, a + ip, b + iw, b + ip], Kb, Mb)
-
-    bI = bs.I_bend_in if plane == "in" else bs.I_bend_out
-    pI = ps.I_bend_in if plane == "in" else ps.I_bend_out
     piers = list(range(n_spans + (1 if extra_pier else 0)))
     for n in range(n_spans):
-        member(lambda j, n=n: net.beam(n, j), p.n_beam, p.L, bs, _BEAM[plane], bI)
+        for blk in member_blocks(p, pl, pl.beam, E, lambda j, n=n: net.beam(n, j)):
+            put(*blk)
     for n in piers:
-        member(lambda m, n=n: net.pier(n, m), p.n_pier, p.L_d, ps, _PIER[plane], pI)
+        for blk in member_blocks(p, pl, pl.pier, E, lambda m, n=n: net.pier(n, m)):
+            put(*blk)
     ks = springs(p, plane)
 
     def tie(a, b, kdict):
-        for i, d in enumerate(names):
+        for i, d in enumerate(pl.dofs):
             kk = kdict[d]
             put([a + i, b + i], kk * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 2)))
 
@@ -119,28 +105,28 @@ def ring_eigenfrequencies(p: Parameters, plane: str, n_spans: int, n_modes: int,
 
 
 def finite_viaduct_seismic(p: Parameters, plane: str, n_spans: int,
-                           omega: float | None = None,
+                           trace: SeismicTrace | None = None,
                            modulus: Modulus | None = None) -> tuple[NDArray, "_Chain", int]:
     """Response of a finite viaduct of ``n_spans`` spans (n_spans + 1 piers) to the wave.
 
     Pier n (n = 0..n_spans) has its base at x = nL moving as
     u_g e^{-i k_s n L}; beams are tied by the springs of Table 2; the two free
-    beam ends carry only their bearing springs.  Returns the global complex
-    amplitudes, the numbering, and the index n_mid of the middle span, shifted
-    so that beam n_mid starts at x = 0 (its base phase is 1).
+    beam ends carry only their bearing springs.  ``trace`` is the wave along the
+    viaduct (default that of ``p``).  Returns the global complex amplitudes, the
+    numbering, and the index n_mid of the middle span, shifted so that beam
+    n_mid starts at x = 0 (its base phase is 1).
     """
     check_plane(plane)
     if n_spans < 1 or n_spans % 2 == 0:
         raise ValueError(f"n_spans = {n_spans} must be an odd integer >= 1")
-    w = p.omega_s if omega is None else omega
+    trace = seismic_trace(p) if trace is None else trace
+    w = trace.omega
     modulus = cole_cole_modulus(p) if modulus is None else modulus
     E = complex(modulus(w))
     K, M, net, bases, piers = _assemble(p, plane, n_spans, ring=False, E=E, extra_pier=True)
     D = (K - w**2 * M).tocsc()
     n_mid = n_spans // 2
-    k_s = w / rayleigh_wave(p).c_R * np.cos(np.radians(p.theta_s))
-    ug = np.concatenate([base_motion(p, plane) * np.exp(-1j * k_s * (n - n_mid) * p.L)
-                         for n in piers])
+    ug = np.concatenate([trace.base_at(plane, (n - n_mid) * p.L) for n in piers])
     free = np.setdiff1d(np.arange(net.n), bases)
     u = np.zeros(net.n, complex)
     u[bases] = ug

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import math
 
-from .parameters import Parameters
-from .sections import beam_section, circle_section
+from ..parameters import Parameters
+from ..planes import get_plane
 
 
 def decoupled_spans(p: Parameters, bearing: float = 1e13, pier_radius: float = 10.0) -> Parameters:
@@ -27,14 +27,14 @@ def decoupled_spans(p: Parameters, bearing: float = 1e13, pier_radius: float = 1
 def support_ratio(p: Parameters, plane: str = "in") -> float:
     """48 EI / L^3 over the series stiffness of a bearing and its pier (axial in-plane,
     cantilever bending 3 EI / L_d^3 out-of-plane); two bearings share each pier top."""
-    bs, ps = beam_section(p.w_b, p.h_b), circle_section(p.R_d)
-    if plane == "in":
-        k_span = 48 * p.E_inf * bs.I_bend_in / p.L**3
+    pl = get_plane(plane)
+    bs, ps = pl.beam.section(p), pl.pier.section(p)
+    k_span = 48 * p.E_inf * pl.beam.bending_inertia(bs) / p.L**3
+    if plane == "in":                      # the pier carries the bearing axially
         k_pier = p.E_inf * ps.A / p.L_d / 2
         k_bear = p.k_lp_uz
-    else:
-        k_span = 48 * p.E_inf * bs.I_bend_out / p.L**3
-        k_pier = 3 * p.E_inf * ps.I_bend_out / p.L_d**3 / 2
+    else:                                  # ... or as a cantilever
+        k_pier = 3 * p.E_inf * pl.pier.bending_inertia(ps) / p.L_d**3 / 2
         k_bear = p.k_lp_uy
     k_sup = 1.0 / (1.0 / k_bear + 1.0 / k_pier) if k_bear > 0 else 0.0
     return k_span / k_sup if k_sup > 0 else math.inf

@@ -1,4 +1,4 @@
-"""Response of the cell to distributed harmonic loads e^{i(omega t - k x)} on the beam.
+"""Receptance of the cell's beam to distributed harmonic loads e^{i(omega t - k x)} (chapter 5).
 
 This is h(x, k, omega) of eq. 3 at the contact nodes, for many frequencies and
 many wavenumbers k_j = k_0 - 2 pi j / L at once (all j share e^{-ik_jL} =
@@ -28,7 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import chains, elements
-from .cell import DOF_NAMES, _BEAM, _PIER, Cell
+from .cell import Cell
+from .floquet import FloquetSolver
 
 _GAUSS = np.polynomial.legendre.leggauss(24)
 
@@ -92,29 +93,18 @@ class MovingLoadCell:
         if stride < 1 or p.n_beam % stride:
             raise ValueError(f"stride = {stride} must divide n_beam = {p.n_beam}")
         self.cell, self.p, self.stride = cell, p, stride
-        names = DOF_NAMES[cell.plane]
-        E, G = cell.E_ref, cell.E_ref / (2 * (1 + p.nu))
-        bs, ps = cell.beam_section, cell.pier_section
-        plane = cell.plane
-        self.h = p.L / p.n_beam
-        hp = p.L_d / p.n_pier
-        ax, w, phi, self.sign, kind = _BEAM[plane]
-        bI = bs.I_bend_in if plane == "in" else bs.I_bend_out
-        self.Kb, self.Mb = elements.bending(E * bI, p.rho * bs.A, self.h, self.sign)
-        self.Ka, self.Ma = (elements.bar(E * bs.A, p.rho * bs.A, self.h) if kind == "bar"
-                            else elements.torsion(G * bs.J, p.rho * bs.I_p, self.h))
-        pax, pw, pphi, psign, pkind = _PIER[plane]
-        pI = ps.I_bend_in if plane == "in" else ps.I_bend_out
-        self.Kpb, self.Mpb = elements.bending(E * pI, p.rho * ps.A, hp, psign)
-        self.Kpa, self.Mpa = (elements.bar(E * ps.A, p.rho * ps.A, hp) if pkind == "bar"
-                              else elements.torsion(G * ps.J, p.rho * ps.I_p, hp))
-        # positions in the 9 boundary dofs [A(3), B(3), P(3)] (DOF_NAMES order)
-        iw, ip, ia = names.index(w), names.index(phi), names.index(ax)
-        self.A_bend = np.array([iw, ip])
+        pl = cell.spec
+        beam, pier = pl.beam, pl.pier
+        self.h = beam.element_length(p)
+        self.sign = beam.sign
+        self.Ka, self.Ma, self.Kb, self.Mb = beam.element_matrices(p, cell.E_ref)
+        self.Kpa, self.Mpa, self.Kpb, self.Mpb = pier.element_matrices(p, cell.E_ref)
+        # positions in the 9 boundary dofs [A(3), B(3), P(3)] (the plane's dof order)
+        self.A_bend = np.array([pl.index(beam.w), pl.index(beam.phi)])
         self.B_bend = 3 + self.A_bend
-        self.A_ax, self.B_ax = ia, 3 + ia
-        self.P_bend = 6 + np.array([names.index(pw), names.index(pphi)])
-        self.P_ax = 6 + names.index(pax)
+        self.A_ax, self.B_ax = pl.index(beam.axial), 3 + pl.index(beam.axial)
+        self.P_bend = 6 + np.array([pl.index(pier.w), pl.index(pier.phi)])
+        self.P_ax = 6 + pl.index(pier.axial)
         b = cell.boundary
         self.K0_bb = cell.K0[b][:, b].toarray()
         self.C_bb = cell.C[b][:, b].toarray()
@@ -209,13 +199,10 @@ class MovingLoadCell:
 
     def direct(self, omega: float, k: float) -> NDArray:
         """Transverse displacement at the contact nodes by the banded FE solve (reference)."""
-        from .cell import TRANSVERSE
-        from .floquet import FloquetSolver
-
         if self._direct_solver is None:
             self._direct_solver = FloquetSolver(self.cell)
         u = self._direct_solver.solve(omega, k, self.load_vector(k))
-        return u[self.cell.beam_dof(self.contacts, TRANSVERSE[self.cell.plane])]
+        return u[self.cell.beam_dof(self.contacts, self.cell.spec.transverse)]
 
     def receptance(self, fp: dict, k0: NDArray, j: NDArray) -> NDArray:
         """Transverse displacement at the contact nodes under e^{-ik_jx}, k_j = k0 - 2 pi j/L.
@@ -277,7 +264,7 @@ class MovingLoadCell:
     def load_vector(self, k: float) -> NDArray:
         """Consistent nodal load of e^{-ikx} on the beam (all cell dofs), for checks."""
         c = self.cell
-        _, w, phi, _, _ = _BEAM[c.plane]
+        w, phi = c.spec.beam.w, c.spec.beam.phi
         f = np.zeros(c.ndof, complex)
         g = load_moments(np.array([k]), self.h, self.sign)[0]
         for e in range(self.p.n_beam):

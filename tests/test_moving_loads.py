@@ -6,11 +6,12 @@ from numpy.testing import assert_allclose
 
 from pviaduct_lite import Parameters, ParameterError
 from pviaduct_lite.cell import build_cell
-from pviaduct_lite.limits import decoupled_spans, support_ratio
+from pviaduct_lite.references.limits import decoupled_spans, support_ratio
 from pviaduct_lite.material import kelvin_voigt
-from pviaduct_lite.moving_load import MovingLoadCell, load_moments, load_moments_harmonics
+from pviaduct_lite.receptance import MovingLoadCell, load_moments, load_moments_harmonics
 from pviaduct_lite.sections import beam_section
-from pviaduct_lite.unit_loads import contact_response, response_at, sampling
+from pviaduct_lite.frequency_integral import contact_response, response_at
+from pviaduct_lite.sampling import sampling
 
 P = Parameters.paper()
 
@@ -57,13 +58,13 @@ def test_accumulate_equals_explicit_sum():
 
 
 def test_fryba_moving_force_on_decoupled_spans():
-    from pviaduct_lite import classical
+    from pviaduct_lite.references import moving_force as fryba
 
     c = 2e-3
     q = decoupled_spans(P.replace(n_freq=15001), bearing=1e14, pier_radius=20.0)
     r = contact_response(q, "in", [0], 0.0, 0.0, modulus=kelvin_voigt(q.E_inf, c))
     bs = beam_section(q.w_b, q.h_b)
-    ref = classical.moving_force(r.x, r.t, L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A,
+    ref = fryba.moving_force(r.x, r.t, L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A,
                                  v=q.v, c=c, n_modes=400)
     err = np.abs(r.chi[:, 0] - ref).max() / np.abs(ref).max()
     # the residual flexibility of the supports is the first-order difference

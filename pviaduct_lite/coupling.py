@@ -1,0 +1,147 @@
+"""The vehicle crossing the viaduct under the seismic wave: eqs. 7-11 assembled (chapter 6).
+
+:func:`vehicle_response` computes, for one plane, the seismic contact motion,
+the unit-load contact responses chi_j (shared by all vehicle models), their
+Fourier coefficients along the path (s_k and c[j, k] of eq. 7), solves the
+interaction of each vehicle model (:mod:`pviaduct_lite.interaction`) and
+returns the force f(tau) on the viaduct and the total beam displacement under
+the vehicle at the contact samples (x = xi(tau) over the cell's span).  The cell
+and the seismic trace are built once per plane and shared.  SI units: N, m, s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .cell import Cell, build_cell
+from .frequency_integral import ContactResponse, contact_response
+from .interaction import Interaction, solve_interaction
+from .material import Modulus
+from .parameters import Parameters
+from .planes import check_plane
+from .rayleigh import SeismicTrace, seismic_trace
+from .receptance import MovingLoadCell
+from .sampling import fourier_samples, harmonics_for, path_frequencies, sampling, series
+from .seismic import CellResponse, seismic_response
+
+
+@dataclass
+class ModelResult:
+    """One vehicle model in one plane: force on the viaduct and displacement under the vehicle."""
+
+    interaction: Interaction
+    force: NDArray            # f(tau_c), N
+    displacement: NDArray     # total beam displacement under the vehicle, m
+    vehicle_induced: NDArray  # sum_j f_j chi_j(tau_c), m
+
+
+@dataclass
+class PlaneResult:
+    """All models of one plane, sharing the seismic and unit-load responses.
+
+    Besides the time samples it carries the Fourier data of eq. 7 that every
+    vehicle model of this plane shares: the harmonics ``j``, the seismic contact
+    coefficients ``s_hat`` (m), the unit-load coefficients ``c[j, k]`` (m/N)
+    and the frequencies ``omega_k`` = Omega_k + psi' the vehicle feels (rad/s).
+    """
+
+    plane: str
+    x: NDArray
+    t: NDArray
+    trace: SeismicTrace
+    seismic: NDArray          # seismic displacement under the vehicle, m
+    contact: ContactResponse
+    j: NDArray
+    s_hat: NDArray
+    c: NDArray
+    omega_k: NDArray
+    cell_response: CellResponse
+    models: dict[str, ModelResult] = field(default_factory=dict)
+    weight: dict[str, ModelResult] = field(default_factory=dict)
+
+    @property
+    def psi_dot(self) -> float:
+        """psi' = omega_s - k_s v, rad/s."""
+        return self.trace.psi_dot
+
+    @property
+    def k_s(self) -> float:
+        """Trace wavenumber of the wave along x, rad/m."""
+        return self.trace.k
+
+    def series(self, coeff: NDArray) -> NDArray:
+        """e^{i psi' t} sum_k coeff_k e^{i Omega_k t} at the contact samples."""
+        return series(coeff, self.j, self.t, self.psi_dot, self.trace.v, self.contact.L)
+
+    def coefficients(self, values: NDArray) -> NDArray:
+        """Fourier coefficients (harmonics ``j``) of samples along the path."""
+        return fourier_samples(values, self.t, self.psi_dot, self.trace.v, self.contact.L,
+                               self.j)
+
+
+def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass", "mss"),
+                     modulus: Modulus | None = None, eps: float = 0.0,
+                     contact: ContactResponse | None = None,
+                     cell: Cell | None = None, trace: SeismicTrace | None = None
+                     ) -> PlaneResult:
+    """Interaction force and displacement under the vehicle, one plane (eqs. 7-11).
+
+    Parameters
+    ----------
+    p : Parameters
+        All inputs; ``n_harmonics`` sets N, ``include_weight`` adds the weight family
+        (in-plane only: the weight acts along -z).
+    plane : {'in', 'out'}
+    models : tuple of {'mass', 'mss'}
+    modulus : callable, optional
+        E(omega), default Cole-Cole (ignored if ``cell`` is given).
+    eps : float
+        Exponential window of the frequency integral, 1/s (0 = the paper's DFT).
+    contact : ContactResponse, optional
+        Reuse unit-load contact responses (same p but for k_c or the vehicle; a
+        superset of the harmonics is allowed, as for a study in N).
+    cell : Cell, optional
+        The assembled cell of this plane (built here once otherwise).
+    trace : SeismicTrace, optional
+        The seismic wave along the viaduct (default that of ``p``).
+    """
+    check_plane(plane)
+    trace = seismic_trace(p) if trace is None else trace
+    psi = trace.psi_dot
+    cell = build_cell(p, plane, modulus) if cell is None else cell
+    mlc: MovingLoadCell | None = None
+    j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
+    if contact is None:
+        mlc = MovingLoadCell(cell, stride=p.dt_elements)
+        contact = contact_response(p, plane, j, psi, trace.k, eps=eps, cell_solver=mlc)
+    elif not np.array_equal(contact.j, j):
+        contact = contact.select(j)
+    x, t = contact.x, contact.t
+    cr = seismic_response(p, plane, trace, cell=cell)
+    us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
+    s_hat = fourier_samples(us, t, psi, p.v, p.L, j)
+    c = fourier_samples(contact.chi, t, psi, p.v, p.L, j).T          # c[j, k]
+    omega_k = path_frequencies(j, p.v, p.L) + psi
+    out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
+                      j=j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr)
+    for m in models:
+        it = solve_interaction(p, m, j, c, s_hat, omega_k)
+        induced = contact.chi @ it.f_hat
+        out.models[m] = ModelResult(it, out.series(it.f_hat), us + induced, induced)
+    if p.include_weight and plane == "in":
+        # the weight is real: keep the harmonic set symmetric (drop an unpaired
+        # Nyquist harmonic) so that f_{-k} = conj f_k and the response is real
+        jw = j if -j.min() == j.max() else j[j > j.min()]
+        mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements)
+        c0 = contact_response(p, plane, jw, 0.0, 0.0, eps=eps, cell_solver=mlc)
+        cw = fourier_samples(c0.chi, t, 0.0, p.v, p.L, jw).T
+        for m in models:
+            it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
+                                   path_frequencies(jw, p.v, p.L), gravity=-p.g)
+            induced = c0.chi @ it.f_hat
+            out.weight[m] = ModelResult(it, series(it.f_hat, jw, t, 0.0, p.v, p.L),
+                                        induced, induced)
+    return out

@@ -1,0 +1,159 @@
+"""The frequency integral of eq. 3: unit moving load components in the time domain (chapter 5).
+
+The j-th unit moving load component is F_j(x, t) = delta(x - xi(t)) e^{i psi(t)} e^{i Omega_j t}
+with xi = xi0 + v t, psi = omega_s t - k_s xi, Omega_j = 2 pi j v / L.  Its
+space-time transform is 2 pi e^{i(k - k_s) xi0} delta(omega - Omega_j - k v - psi'),
+so (eq. 3)
+
+    chi_j(x, t) = 1/(2 pi v) int e^{i(k_j - k_s) xi0} h(x, k_j, omega) e^{i omega t} d omega,
+    k_j = (omega - Omega_j - psi') / v = k_0 - 2 pi j / L,
+
+h being the response to the distributed load e^{i(omega t - k x)}
+(:mod:`pviaduct_lite.receptance`).  The integral is the paper's DFT on the grid
+of :func:`pviaduct_lite.sampling.sampling`: n_freq points omega_m = m d_omega,
+|m| <= (n_freq - 1)/2, d_omega = 2 pi / (n_freq dt), dt = dt_elements (L / n_beam) / v;
+the time response is periodic with period 2 pi / d_omega (320 s on the paper's grid).
+
+Optionally the integrand is evaluated on the line omega - i eps ("exponential
+window"): the integral then gives chi e^{-eps t} and is multiplied back by
+e^{eps t}; the periodic images are damped by e^{-eps 2 pi / d_omega}.
+
+SI units: s, rad/s, m, and the response per unit load amplitude (m/N).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .cell import Cell, build_cell
+from .material import Modulus
+from .parameters import Parameters
+from .planes import check_plane
+from .receptance import MovingLoadCell
+from .sampling import sampling
+
+
+@dataclass
+class ContactResponse:
+    """chi_j at the moving contact point during the passage of the cell's span.
+
+    ``chi[c, i]`` is the response (m/N) at beam node x[c] (m) at time t[c] =
+    (x[c] - xi0)/v (s), to harmonic j[i]; psi_dot = psi' (rad/s).
+    """
+
+    x: NDArray
+    t: NDArray
+    j: NDArray
+    chi: NDArray
+    psi_dot: float
+    v: float
+    L: float
+
+    @property
+    def n_samples(self) -> int:
+        return len(self.x)
+
+    def select(self, j: NDArray) -> "ContactResponse":
+        """The responses to a subset ``j`` of the computed harmonics (a study in N)."""
+        pos = {int(jj): i for i, jj in enumerate(self.j)}
+        missing = [int(jj) for jj in j if int(jj) not in pos]
+        if missing:
+            raise ValueError(f"the contact responses lack the harmonics {missing}")
+        idx = [pos[int(jj)] for jj in j]
+        return ContactResponse(x=self.x, t=self.t, j=np.asarray(j), chi=self.chi[:, idx],
+                               psi_dot=self.psi_dot, v=self.v, L=self.L)
+
+
+def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: float,
+                     k_s: float = 0.0, modulus: Modulus | None = None, eps: float = 0.0,
+                     batch: int = 4000, cell_solver: MovingLoadCell | None = None,
+                     cell: Cell | None = None) -> ContactResponse:
+    """chi_j(xi(t), t) of eq. 3 while the vehicle crosses the cell's beam.
+
+    Parameters
+    ----------
+    p : Parameters
+        Model inputs (v, xi0, n_freq, dt_elements, mesh, material).
+    plane : {'in', 'out'}
+    harmonics : array of int
+        The j of the load components.
+    psi_dot : float
+        psi' = omega_s - k_s v, rad/s (0 for a constant or weight load).
+    k_s : float
+        Seismic wavenumber in the phase e^{i(k_j - k_s) xi0}, rad/m.
+    modulus : callable, optional
+        E(omega) (default Cole-Cole); must accept complex omega if eps > 0.
+    eps : float
+        Exponential-window shift, 1/s (0 = the paper's plain DFT).
+    batch : int
+        Frequencies per vectorised block (memory ~ batch * 50 kB).
+    cell_solver, cell : optional
+        A receptance solver, or the assembled cell to build one on (built once per run).
+    """
+    check_plane(plane)
+    if eps < 0:
+        raise ValueError(f"eps = {eps} must be >= 0 (1/s)")
+    grid = sampling(p)
+    j = np.atleast_1d(np.asarray(harmonics, int))
+    if cell_solver is None:
+        cell = build_cell(p, plane, modulus) if cell is None else cell
+        cell_solver = MovingLoadCell(cell, stride=p.dt_elements)
+    mlc = cell_solver
+    t = (mlc.x - p.xi0) / p.v
+    omega = grid.omega
+    acc = np.zeros((len(t), len(j)), complex)
+    scale = grid.d_omega / (2 * np.pi * p.v)
+    for s0 in range(0, len(omega), batch):
+        w = omega[s0:s0 + batch]
+        we = w - 1j * eps if eps else w            # the integration line
+        fp = mlc.frequency_part(we)
+        k0 = (we - psi_dot) / p.v
+        kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
+        phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
+        W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
+        try:
+            acc += mlc.accumulate(fp, k0, j, W, phase)
+        except np.linalg.LinAlgError as err:
+            raise np.linalg.LinAlgError(
+                f"the Floquet cell is singular at a frequency of [{w[0]:.6g}, {w[-1]:.6g}] rad/s "
+                f"for psi' = {psi_dot:.6g} rad/s and v = {p.v:g} m/s: an undamped free wave of the "
+                "viaduct moves with the load (a critical speed); use a lossy modulus, eps > 0, "
+                f"or change v or f_s ({err})") from None
+    if not np.all(np.isfinite(acc)):
+        raise np.linalg.LinAlgError(
+            f"the frequency integral of eq. 3 is not finite (v = {p.v:g} m/s, psi' = "
+            f"{psi_dot:.6g} rad/s): a load harmonic meets an undamped resonance of the cell")
+    return ContactResponse(x=mlc.x, t=t, j=j, chi=acc, psi_dot=psi_dot, v=p.v, L=p.L)
+
+
+def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: float,
+                t: NDArray, k_s: float = 0.0, modulus: Modulus | None = None,
+                batch: int = 4000) -> NDArray:
+    """chi_j(x, t) at a fixed beam node x (m, any span) for times t (s).
+
+    The general form of eq. 3 (no moving observer): used to check the contact
+    path and for time histories at fixed points.  x must be a beam node.
+    """
+    grid = sampling(p)
+    mlc = MovingLoadCell(build_cell(p, plane, modulus), stride=1)
+    h = p.L / p.n_beam
+    n = int(np.floor(x / p.L + 1e-12))
+    node = int(round((x - n * p.L) / h))
+    if abs(x - n * p.L - node * h) > 1e-9 * p.L:
+        raise ValueError(f"x = {x} m is not a beam node (spacing {h} m)")
+    t = np.atleast_1d(np.asarray(t, float))
+    acc = np.zeros(len(t), complex)
+    omega = grid.omega
+    scale = grid.d_omega / (2 * np.pi * p.v)
+    for s0 in range(0, len(omega), batch):
+        w = omega[s0:s0 + batch]
+        fp = mlc.frequency_part(w)
+        k0 = (w - psi_dot) / p.v
+        kj = k0 - 2 * np.pi * harmonic / p.L
+        H = mlc.receptance(fp, k0, np.array([harmonic]))[:, node, 0]   # (B,)
+        H = H * np.exp(1j * (kj - k_s) * p.xi0) * np.exp(-1j * k0 * n * p.L)
+        acc += scale * (np.exp(1j * np.outer(t, w)) @ H)
+    return acc
