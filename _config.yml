@@ -54,11 +54,28 @@ html:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline            # copies MathJax 3 into _static: no CDN
+    - sphinx.ext.autodoc                # the API reference page (book/api.md)
+    - sphinx.ext.napoleon               # numpydoc sections of the docstrings
   local_extensions:
     unique_scripts: book/_ext           # one copy of each <script> per page
+    plain_docstrings: book/_ext         # |x| in docstrings is an absolute value
   config:
     nb_execution_raise_on_error: true   # notebook errors are build errors
     nb_merge_streams: true
     mathjax_path: mathjax/tex-chtml.js
     numfig: true                        # numbered figures and equations
     math_numfig: true
+    numfig_secnum_depth: 1              # figures numbered per chapter: Fig. 7.2
+    autodoc_member_order: bysource
+    autodoc_typehints: signature
+    autodoc_default_options:
+      undoc-members: false
+    napoleon_google_docstring: false
+    napoleon_use_param: false           # types as text (no cross-reference per type)
+    napoleon_use_rtype: false
+    napoleon_use_ivar: true             # dataclass attributes once, in the class
+    add_module_names: false
+    # type hints of numpy/scipy classes have no target in an offline build
+    nitpick_ignore_regex:
+      - [py:class, ".*"]
+      - [py:obj, "numpy.*"]

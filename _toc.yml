@@ -6,6 +6,7 @@ parts:
     chapters:
       - file: book/model
   - caption: Chapters
+    numbered: true          # chapter numbers 1-7, figures numbered per chapter (Fig. 7.2)
     chapters:
       - file: notebooks/01_cole_cole
       - file: notebooks/02_elements
@@ -17,5 +18,6 @@ parts:
   - caption: Reference
     chapters:
       - file: book/parameters
+      - file: book/api
       - file: book/reproduce
       - file: book/references

@@ -71,11 +71,11 @@ def relative_variation(a: NDArray) -> float:
 def findings(ex: Example) -> dict:
     """The paper's findings as numbers, each with a verdict.
 
-    1. The moving-mass force is larger than the MSS force (ratio of moduli, mean and
-       maximum over the span) and 2. changes more along x (max - min of its modulus;
-       the relative change is reported beside it);
-    3. the in-plane displacement under the moving mass is always higher (fraction of
-       positions where |w_mass| > |w_mss|); 4. the out-of-plane one at most positions.
+    (1) The moving-mass force is larger than the MSS force (ratio of moduli, mean and
+    maximum over the span) and (2) changes more along x (max - min of its modulus;
+    the relative change is reported beside it); (3) the in-plane displacement under
+    the moving mass is always higher (fraction of positions where |w_mass| > |w_mss|);
+    (4) the out-of-plane one at most positions.
     """
     out: dict = {}
     for plane in ("in", "out"):

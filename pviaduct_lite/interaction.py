@@ -13,11 +13,11 @@ the contact response to the unit load component j (:mod:`pviaduct_lite.frequency
 the assembly of eqs. 7-11 is :mod:`pviaduct_lite.coupling`).
 A linearised contact spring k_c (default rigid) adds z_k = w_k + f_k / k_c for
 the body in contact.  Newton's law, accelerations being total time
-derivatives along the path (d^2/dt^2 -> -omega_k^2):
+derivatives along the path (d^2/dt^2 -> -omega_k^2)::
 
-moving mass (eqs. 4, 8):   f_k - M omega_k^2 z_k = 0
-MSS (eqs. 5, 6, 9, 10):    f_k - g_k - M_w omega_k^2 z_k = 0,
-                           g_k (1 - M_v omega_k^2 C_k) - M_v omega_k^2 z_k = 0,
+    moving mass (eqs. 4, 8):   f_k - M omega_k^2 z_k = 0
+    MSS (eqs. 5, 6, 9, 10):    f_k - g_k - M_w omega_k^2 z_k = 0,
+                               g_k (1 - M_v omega_k^2 C_k) - M_v omega_k^2 z_k = 0,
 
 g_k the spring force on the lower mass and C_k = 1/k_I + 1/(k_II + i eta_v omega_k)
 the suspension compliance (lower spring in series with the upper spring and its
@@ -85,11 +85,12 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
 
     Notes
     -----
-    moving mass, M z'' = -f + M a_g:           f - M w2 R f = M w2 s + M a_g d_k0
-    MSS, lower  M_w z_w'' = g - f + M_w a_g:   f - g - M_w w2 R f = M_w w2 s + M_w a_g d_k0
-         upper  M_v z_v'' = -g + M_v a_g, z_v - z_w = C g:
-                g (1 - M_v w2 C) - M_v w2 R f = M_v w2 s + M_v a_g d_k0
-    with z = s + R f, R = c^T + I / k_c and w2 = omega_k^2.
+    The systems solved, with z = s + R f, R = c^T + I / k_c and w2 = omega_k^2::
+
+        moving mass, M z'' = -f + M a_g:           f - M w2 R f = M w2 s + M a_g d_k0
+        MSS, lower  M_w z_w'' = g - f + M_w a_g:   f - g - M_w w2 R f = M_w w2 s + M_w a_g d_k0
+             upper  M_v z_v'' = -g + M_v a_g, z_v - z_w = C g:
+                    g (1 - M_v w2 C) - M_v w2 R f = M_v w2 s + M_v a_g d_k0
     """
     j = np.asarray(j)
     J = len(j)

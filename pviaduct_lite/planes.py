@@ -2,14 +2,14 @@
 
 The viaduct's motion splits into two uncoupled problems ("The model" page):
 
-========  ====================  ==========================================
-plane     nodal dofs            members
-========  ====================  ==========================================
-``in``    u_x, u_z, theta_y     beam: bar u_x, bending u_z-theta_y;
-                                pier: bar u_z, bending u_x-theta_y
-``out``   u_y, theta_x, theta_z beam: torsion theta_x, bending u_y-theta_z;
-                                pier: torsion theta_z, bending u_y-theta_x
-========  ====================  ==========================================
+========  ======================  ==========================================
+plane     nodal dofs              members
+========  ======================  ==========================================
+``in``    u_x, u_z, theta_y       beam: bar u_x, bending u_z-theta_y;
+                                  pier: bar u_z, bending u_x-theta_y
+``out``   u_y, theta_x, theta_z   beam: torsion theta_x, bending u_y-theta_z;
+                                  pier: torsion theta_z, bending u_y-theta_x
+========  ======================  ==========================================
 
 Rotations are physical (right-hand rule about the global axes); the bending
 element works with phi = sign * dw/ds, the sign fixed by the member's

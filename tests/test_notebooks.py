@@ -22,11 +22,13 @@ SMOKE = {
     "04_seismic": {"f_s": 3.5, "sweep_points": 15, "out_long_spans": [61]},
     "05_moving_loads": {"n_freq": 3001, "harmonics": [0, 3], "eps_window": 0.5,
                         "convergence_grid": [1501, 3001, 6001]},
-    # the checks keep their own 15001-point grid (a coarser DFT window would not
-    # outlast the spans' free vibration); the grid study starts where the window works
-    "06_interaction": {"n_freq": 3001, "eps_window": 0.2, "grid_values": [15001, 30001],
-                       "N_values": [5, 10, 20, 25, 29, 30]},
-    "07_example": {"n_freq": 3001, "n_harmonics": 20, "eps_converged": 0.5, "v": 80.0},
+    # checks (a), (b), (e) compare two solutions on one grid: any grid; check (d) against
+    # the classical spans needs a window that outlasts their free vibration, which the
+    # exponential window gives on a short grid (the same tolerance holds, chapter 6)
+    "06_interaction": {"n_freq": 3001, "eps_window": 0.5, "grid_values": [6001, 12001],
+                       "N_values": [5, 10, 20, 25, 29, 30], "check_n_freq": 3001,
+                       "weight_n_freq": 3001, "weight_eps": 0.5},
+    "07_example": {"n_freq": 3001, "n_harmonics": 30, "eps_converged": 0.5, "v": 80.0},
 }
 
 

@@ -16,7 +16,7 @@ the beam at the contact point x = v t:
 DOWNWARD (direction of gravity); the weight is the only excitation.**  Rigid
 contact makes the mass matrix m_b I + M phi phi^T time dependent; its
 rank-one structure is inverted exactly at every step (Sherman-Morrison), so
-the contact force
+the contact force ::
 
     f = (M g - M r - M phi.a0) / (1 + M |phi|^2 / m_b),
     r = 2 v phi'.q' + v^2 phi''.q,   a0 = -c omega^2 q' - omega^2 q,
@@ -24,15 +24,15 @@ the contact force
 contains the convective terms of d^2/dt^2 w(vt, t) without approximation.
 The linear time-varying state equations y' = A(t) y + b(t) are integrated with
 scipy's stiff solvers and the exact Jacobian A(t); after the exit the beam
-vibrates freely in closed form (:func:`.moving_force.free_modal`).
+vibrates freely in closed form (``moving_force.free_modal``).
 
-Contents
---------
+**Contents**
+
 :func:`moving_mass`
     Rigid mass M in rigid contact (or through a contact spring k_c).
 :func:`moving_sprung_mass`
     Two-mass sprung vehicle (MSS) in rigid wheel contact.
-:func:`mass_crossing`, :func:`sprung_mass_crossing`
+``mass_crossing``, ``sprung_mass_crossing``
     The same, also returning the vehicle state at the exit of the span (for
     the rows of spans of :mod:`.span_chains`).
 

@@ -26,8 +26,8 @@ by divided differences of s -> exp(s t) at the roots of the modal
 characteristic polynomial; every damping regime and the undamped resonance
 are covered by the same expression (see :func:`moving_force_modal`).
 
-Contents
---------
+**Contents**
+
 :func:`moving_force`
     Deflection w(x, t) under a constant force F (Frýba ch. 1); w is positive
     in the direction of F.
@@ -36,7 +36,7 @@ Contents
 :func:`natural_frequencies`, :func:`speed_parameter`, :func:`static_deflection`
     Closed-form helpers: omega_n, Frýba's alpha = v / v_cr, the static
     deflection under a point force.
-:func:`free_modal`
+``free_modal``
     Free vibration of the modal oscillators from a given state (also used
     after the vehicle's exit in :mod:`.modal_vehicles`).
 

@@ -19,15 +19,15 @@ span, to the fixed point s* = (I - Phi)^-1 b: the periodic steady state in
 which every span sees the same crossing.  The distance from it is measured by
 the relative change of the contact force between consecutive spans.
 
-Contents
---------
+**Contents**
+
 :func:`moving_mass_spans`, :func:`moving_sprung_mass_spans`
     The chain of spans crossed one by one: the result of the last span, the
     change from the previous span (``periodicity``) and the exit state.
 :func:`moving_sprung_mass_periodic`
     The sprung vehicle started directly from the fixed point s*.
 
-:func:`moving_mass` and :func:`moving_sprung_mass` in the docstrings below are
+:func:`~pviaduct_lite.references.modal_vehicles.moving_mass` and :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass` in the docstrings below are
 the single-span functions of :mod:`.modal_vehicles`.  Units are SI throughout:
 m, s, kg, N, N m^2, N/m, N s/m.
 
@@ -91,11 +91,11 @@ def moving_sprung_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v:
                              ) -> dict[str, Any]:
     """Sprung vehicle crossing a row of identical, decoupled simply supported spans.
 
-    **Sign convention as in :func:`moving_sprung_mass`: positive DOWNWARD.**
+    **Sign convention as in :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass`: positive DOWNWARD.**
 
     The vehicle crosses n_spans spans one after the other at constant speed
     v.  The spans are not coupled (each is a separate simply supported beam
-    of :func:`moving_sprung_mass`) and each is at rest and undeformed when
+    of :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass`) and each is at rest and undeformed when
     the vehicle arrives.  The vehicle's own state, body displacement and
     velocity z_v, z_v' and, for eta_v > 0, the internal node state
     d = z_i - z_w, is carried over from the exit of one span to the entry of
@@ -119,15 +119,15 @@ def moving_sprung_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v:
     n_spans : int
         Number of spans crossed, >= 1.
     L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_modes, dt, rtol, method
-        As in :func:`moving_sprung_mass` (the same for every span).
+        As in :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass` (the same for every span).
     vehicle_state : mapping, optional
         Vehicle state at the entry of the first span (see
-        :func:`moving_sprung_mass`); default None = static equilibrium at rest.
+        :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass`); default None = static equilibrium at rest.
 
     Returns
     -------
     dict
-        The dict of :func:`moving_sprung_mass` for the LAST span (``t``
+        The dict of :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass` for the LAST span (``t``
         measured from its entry, 0 <= t <= L/v; ``x`` = v t on that span),
         plus ``periodicity``: max_t |f_n(t) - f_(n-1)(t)| / max_t |f_n(t)|
         over the output samples, the relative change of the contact force
@@ -150,9 +150,9 @@ def moving_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float,
                       vehicle_state: Mapping[str, float] | None = None) -> dict[str, Any]:
     """Moving mass crossing a row of identical, decoupled simply supported spans.
 
-    **Sign convention as in :func:`moving_mass`: positive DOWNWARD.**
+    **Sign convention as in :func:`~pviaduct_lite.references.modal_vehicles.moving_mass`: positive DOWNWARD.**
 
-    As :func:`moving_sprung_mass_spans`, for the mass of :func:`moving_mass`.
+    As :func:`moving_sprung_mass_spans`, for the mass of :func:`~pviaduct_lite.references.modal_vehicles.moving_mass`.
     With a finite contact spring k_c the mass's displacement and velocity
     z, z' are carried over from one span's exit to the next span's entry
     (the contact point z_w = w = 0 is continuous at the joint, its velocity
@@ -167,7 +167,7 @@ def moving_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float,
     n_spans : int
         Number of spans crossed, >= 1.
     L, EI, mu, v, c, M, g, k_c, n_modes, dt, rtol, method
-        As in :func:`moving_mass` (the same for every span).
+        As in :func:`~pviaduct_lite.references.modal_vehicles.moving_mass` (the same for every span).
     vehicle_state : mapping, optional
         State ``{"z", "zdot"}`` at the entry of the first span (finite k_c
         only); default None = static equilibrium at rest.
@@ -175,7 +175,7 @@ def moving_mass_spans(*, n_spans: int, L: float, EI: float, mu: float, v: float,
     Returns
     -------
     dict
-        The dict of :func:`moving_mass` for the LAST span plus
+        The dict of :func:`~pviaduct_lite.references.modal_vehicles.moving_mass` for the LAST span plus
         ``periodicity``, ``periodicity_history`` and ``vehicle_state_exit``
         as in :func:`moving_sprung_mass_spans` (for rigid contact the exit
         state is the empty dict).
@@ -196,7 +196,7 @@ def moving_sprung_mass_periodic(**kw: Any) -> dict[str, NDArray[np.float64]]:
     equilibrium); the fixed point s* = (I - Phi)^{-1} b is the state the vehicle
     carries into every span in the steady state, and the span started from it is
     returned (the dict of :func:`moving_sprung_mass_spans`, one span).
-    Keyword arguments: those of :func:`moving_sprung_mass` (eta_v > 0).
+    Keyword arguments: those of :func:`~pviaduct_lite.references.modal_vehicles.moving_sprung_mass` (eta_v > 0).
     """
     keys = ("z_v", "zdot_v", "d")
     if kw.get("eta_v", 0.0) <= 0:
