@@ -1,6 +1,6 @@
 # Build and test frame for pviaduct-lite (GNU make).
 #   make book   -> executes the notebooks and builds the HTML book in _build/html (strict)
-#   make test   -> unit tests (tests/) and notebook smoke tests (nbval, notebooks/)
+#   make test   -> unit tests, papermill smoke runs, nbval, the book and a browser test
 #   make clean  -> removes build outputs; `make distclean` also removes the venv
 
 SHELL       := /bin/bash
@@ -19,11 +19,12 @@ export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: help venv book test browser clean distclean
+.PHONY: help venv book test browser nbval-reference clean distclean
 
 help:
 	@echo "make book       build the book into _build/html (notebooks executed, warnings are errors)"
-	@echo "make test       run pytest on tests/ and nbval on notebooks/"
+	@echo "make test       unit tests, papermill smoke runs, nbval on tests/notebook_outputs, book, browser"
+	@echo "make nbval-reference  re-execute the smoke runs that nbval compares against"
 	@echo "make clean      remove build outputs (keeps .venv)"
 	@echo "make distclean  clean + remove .venv"
 
@@ -57,16 +58,22 @@ browser:
 
 # All suites always run; the target fails if any fails:
 #  1. unit tests and papermill runs of every chapter with small parameters (tests/)
-#  2. nbval on those small runs (papermill_runs/smoke)
+#  2. nbval: the committed smoke runs (tests/notebook_outputs) re-executed, the outputs
+#     of the cells tagged nbval-check-output compared (sanitized: tests/nbval_sanitize.cfg)
 #  3. the book at the paper's size (strict: any notebook error or warning fails)
 #  4. the built book in headless Chromium, offline
 test: $(STAMP) browser
 	status=0; \
 	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests --ignore=tests/test_browser.py || status=1; \
-	$(BIN)/python -m pytest -p no:cacheprovider --nbval-lax papermill_runs/smoke || status=1; \
+	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider --nbval-lax \
+	  --nbval-sanitize-with tests/nbval_sanitize.cfg tests/notebook_outputs || status=1; \
 	$(MAKE) book || status=1; \
 	PVIADUCT_BROWSER_TEST=1 $(BIN)/python -m pytest -p no:cacheprovider tests/test_browser.py || status=1; \
 	exit $$status
+
+# After a deliberate change of a result: rewrite nbval's reference and review the diff.
+nbval-reference: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python tests/test_notebooks.py --write-reference
 
 clean:
 	rm -rf _build papermill_runs bench_output .pytest_cache .jupyter_cache *.egg-info

@@ -196,3 +196,25 @@ def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state(
     g = series(it.g_hat, it.j, r.t, 0.0, q.v, q.L).real
     fV = -np.interp(r.x, cl["x"], cl["f_V"])
     assert np.abs(g - fV).max() < 1e-3 * np.abs(fV).max()
+
+
+def test_one_run_builds_each_cell_once_and_solves_rayleigh_once(monkeypatch):
+    """The run of both planes assembles one cell per plane and solves the Rayleigh
+    equation once (the trace is built once and passed down)."""
+    from pviaduct_lite import cell, example, rayleigh
+
+    calls = {"cells": 0, "rayleigh": 0}
+    springs, speed = cell.springs, rayleigh.rayleigh_speed
+
+    def count_springs(*a, **k):
+        calls["cells"] += 1
+        return springs(*a, **k)
+
+    def count_speed(*a, **k):
+        calls["rayleigh"] += 1
+        return speed(*a, **k)
+
+    monkeypatch.setattr(cell, "springs", count_springs)
+    monkeypatch.setattr(rayleigh, "rayleigh_speed", count_speed)
+    example.run_example(P.replace(n_freq=601, n_harmonics=5))
+    assert calls == {"cells": 2, "rayleigh": 1}

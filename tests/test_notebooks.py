@@ -2,10 +2,19 @@
 
 Each notebook's own assertions (its checks against analytical, classical and
 brute-force references) must hold at this size too; the executed copies go to
-``papermill_runs/smoke`` (ignored by git, excluded from the book), where the
-nbval step of ``make test`` re-runs them.
+``papermill_runs/smoke`` (ignored by git, excluded from the book).
+
+The same runs, executed once and committed, are nbval's reference: the notebooks in
+``tests/notebook_outputs`` keep the printed output of the cells tagged
+``nbval-check-output`` (the key figures of each chapter), and the nbval step of
+``make test`` re-executes them and compares those outputs (sanitized by
+``tests/nbval_sanitize.cfg``), so a change of a result fails the tests.  After a
+deliberate change of a result, ``make nbval-reference`` rewrites them (this file's
+``write_reference``) and the diff shows the changed numbers.
 """
 
+import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -14,6 +23,7 @@ papermill = pytest.importorskip("papermill")
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "papermill_runs" / "smoke"
+REFERENCE = ROOT / "tests" / "notebook_outputs"
 
 SMOKE = {
     "01_cole_cole": {"beta": 0.5, "alpha": 0.3},
@@ -48,3 +58,29 @@ def test_bad_parameter_stops_the_notebook_with_its_name(tmp_path):
         papermill.execute_notebook(str(ROOT / "notebooks" / "01_cole_cole.ipynb"),
                                    str(tmp_path / "bad_01.ipynb"), parameters={"beta": 1.5},
                                    kernel_name="python3", progress_bar=False)
+
+
+def write_reference() -> None:
+    """Execute every chapter at the smoke parameters into ``tests/notebook_outputs``,
+    keeping only the outputs nbval compares (stream text of tagged cells)."""
+    REFERENCE.mkdir(parents=True, exist_ok=True)
+    for name in sorted(SMOKE):
+        path = REFERENCE / f"{name}.ipynb"
+        papermill.execute_notebook(str(ROOT / "notebooks" / f"{name}.ipynb"), str(path),
+                                   parameters=SMOKE[name], cwd=str(ROOT / "notebooks"),
+                                   kernel_name="python3", progress_bar=False)
+        nb = json.loads(path.read_text())
+        for cell in nb["cells"]:
+            if cell["cell_type"] != "code":
+                continue
+            keep = "nbval-check-output" in cell.get("metadata", {}).get("tags", [])
+            cell["outputs"] = [o for o in cell.get("outputs", [])
+                               if keep and o.get("output_type") == "stream"]
+            cell.get("metadata", {}).pop("execution", None)
+        nb["metadata"].pop("papermill", None)
+        path.write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n")
+        print(f"wrote {path.relative_to(ROOT)}")
+
+
+if __name__ == "__main__" and sys.argv[1:] == ["--write-reference"]:
+    write_reference()
