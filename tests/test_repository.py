@@ -26,7 +26,8 @@ def tracked_files() -> list[Path]:
 
 
 def test_no_reference_outside_the_repository():
-    needles = ("../shared", "shared/paper", "MODEL" + ".md")
+    # spelled in pieces, so that this file does not match itself
+    needles = ("../" + "shared", "shared" + "/paper", "MODEL" + ".md")
     hits = []
     for path in tracked_files():
         if path.suffix not in {".py", ".md", ".ipynb", ".json", ".yml", ".toml", ".bib", ".cfg",
