@@ -24,7 +24,8 @@ from .parameters import Parameters
 from .planes import check_plane
 from .rayleigh import SeismicTrace, seismic_trace
 from .receptance import MovingLoadCell
-from .sampling import fourier_samples, harmonics_for, path_frequencies, sampling, series
+from .sampling import (fourier_samples, harmonics_for, path_coefficients, path_frequencies,
+                       sampling, series)
 from .seismic import CellResponse, seismic_response
 
 
@@ -85,8 +86,8 @@ class PlaneResult:
 def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass", "mss"),
                      modulus: Modulus | None = None, eps: float = 0.0,
                      contact: ContactResponse | None = None,
-                     cell: Cell | None = None, trace: SeismicTrace | None = None
-                     ) -> PlaneResult:
+                     cell: Cell | None = None, trace: SeismicTrace | None = None,
+                     path: str = "samples") -> PlaneResult:
     """Interaction force and displacement under the vehicle, one plane (eqs. 7-11).
 
     Parameters
@@ -107,41 +108,76 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         The assembled cell of this plane (built here once otherwise).
     trace : SeismicTrace, optional
         The seismic wave along the viaduct (default that of ``p``).
+    path : {'samples', 'integral'}
+        How the path's Fourier coefficients s_k, c[j, k] are taken: 'samples' is the
+        paper's DFT of the 60 contact samples; 'integral' integrates the interpolated
+        path over the span, the sample just before the joint included
+        (:func:`~pviaduct_lite.sampling.path_coefficients`), so that the step the path
+        makes at every joint does not alias; the force is then k_c (z - w) from the
+        smooth motion z of the body in contact (a series) and the exact displacement
+        w under it, instead of the force's own series (which overshoots at the step).
     """
     check_plane(plane)
+    if path not in ("samples", "integral"):
+        raise ValueError(f"path = {path!r}; use 'samples' (the paper's DFT) or 'integral'")
+    integral = path == "integral"
     trace = seismic_trace(p) if trace is None else trace
     psi = trace.psi_dot
     cell = build_cell(p, plane, modulus) if cell is None else cell
     mlc: MovingLoadCell | None = None
     j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
     if contact is None:
-        mlc = MovingLoadCell(cell, stride=p.dt_elements)
-        contact = contact_response(p, plane, j, psi, trace.k, eps=eps, cell_solver=mlc)
+        mlc = MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
+        contact = contact_response(p, plane, j, psi, eps=eps, cell_solver=mlc)
     elif not np.array_equal(contact.j, j):
         contact = contact.select(j)
+    has_end = np.isclose(contact.x[-1], p.L)
+    if integral and not has_end:
+        raise ValueError("path = 'integral' needs contact responses with the span's end "
+                         "(contact_response(..., with_end=True))")
     x, t = contact.x, contact.t
+    t_path = t                     # the times of the samples the coefficients use
     cr = seismic_response(p, plane, trace, cell=cell)
     us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
-    s_hat = fourier_samples(us, t, psi, p.v, p.L, j)
-    c = fourier_samples(contact.chi, t, psi, p.v, p.L, j).T          # c[j, k]
+    if integral:
+        s_hat = path_coefficients(us, t, psi, p.v, p.L, j)
+        c = path_coefficients(contact.chi, t, psi, p.v, p.L, j).T    # c[j, k]
+    else:
+        s_hat = fourier_samples(us, t, psi, p.v, p.L, j)
+        c = fourier_samples(contact.chi, t, psi, p.v, p.L, j).T      # c[j, k]
+    if has_end:                    # the results at the paper's 60 samples
+        x, t, us = x[:-1], t[:-1], us[:-1]
+        contact = ContactResponse(x=x, t=t, j=contact.j, chi=contact.chi[:-1],
+                                  psi_dot=contact.psi_dot, v=contact.v, L=contact.L)
     omega_k = path_frequencies(j, p.v, p.L) + psi
     out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
                       j=j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr)
     for m in models:
         it = solve_interaction(p, m, j, c, s_hat, omega_k)
         induced = contact.chi @ it.f_hat
-        out.models[m] = ModelResult(it, out.series(it.f_hat), us + induced, induced)
+        w = us + induced
+        force = out.series(it.f_hat)
+        if integral and np.isfinite(p.k_c):
+            # z_k = w_k + f_k / k_c: the body's motion, smooth, its series converges
+            z_hat = s_hat + c.T @ it.f_hat + it.f_hat / p.k_c
+            force = p.k_c * (out.series(z_hat) - w)
+        out.models[m] = ModelResult(it, force, w, induced)
     if p.include_weight and plane == "in":
         # the weight is real: keep the harmonic set symmetric (drop an unpaired
         # Nyquist harmonic) so that f_{-k} = conj f_k and the response is real
         jw = j if -j.min() == j.max() else j[j > j.min()]
-        mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements)
-        c0 = contact_response(p, plane, jw, 0.0, 0.0, eps=eps, cell_solver=mlc)
-        cw = fourier_samples(c0.chi, t, 0.0, p.v, p.L, jw).T
+        mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
+        c0 = contact_response(p, plane, jw, 0.0, eps=eps, cell_solver=mlc)
+        coefficients = path_coefficients if integral else fourier_samples
+        cw = coefficients(c0.chi, t_path, 0.0, p.v, p.L, jw).T
+        chi0 = c0.chi[:len(t)]
         for m in models:
             it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
                                    path_frequencies(jw, p.v, p.L), gravity=-p.g)
-            induced = c0.chi @ it.f_hat
-            out.weight[m] = ModelResult(it, series(it.f_hat, jw, t, 0.0, p.v, p.L),
-                                        induced, induced)
+            induced = chi0 @ it.f_hat
+            force = series(it.f_hat, jw, t, 0.0, p.v, p.L)
+            if integral and np.isfinite(p.k_c):
+                z_hat = cw.T @ it.f_hat + it.f_hat / p.k_c
+                force = p.k_c * (series(z_hat, jw, t, 0.0, p.v, p.L) - induced)
+            out.weight[m] = ModelResult(it, force, induced, induced)
     return out

@@ -1,12 +1,20 @@
 """The frequency integral of eq. 3: unit moving load components in the time domain (chapter 5).
 
-The j-th unit moving load component is F_j(x, t) = delta(x - xi(t)) e^{i psi(t)} e^{i Omega_j t}
-with xi = xi0 + v t, psi = omega_s t - k_s xi, Omega_j = 2 pi j v / L.  Its
-space-time transform is 2 pi e^{i(k - k_s) xi0} delta(omega - Omega_j - k v - psi'),
-so (eq. 3)
+The j-th unit moving load component is G_j(x, t) = delta(x - xi(t)) e^{i psi' t} e^{i Omega_j t}
+with xi = xi0 + v t, psi' = omega_s - k_s v, Omega_j = 2 pi j v / L.  Its space-time
+transform is 2 pi e^{i k xi0} delta(omega - Omega_j - k v - psi'), so (eq. 3)
 
-    chi_j(x, t) = 1/(2 pi v) int e^{i(k_j - k_s) xi0} h(x, k_j, omega) e^{i omega t} d omega,
+    chi_j(x, t) = 1/(2 pi v) int e^{i k_j xi0} h(x, k_j, omega) e^{i omega t} d omega,
     k_j = (omega - Omega_j - psi') / v = k_0 - 2 pi j / L,
+
+The paper writes the components with the wave's phase at the vehicle, e^{i psi(t)},
+psi(t) = omega_s t - k_s xi(t) = psi' t - k_s xi0, hence its phase e^{i(k_j - k_s) xi0}.
+The two differ by the constant e^{-i k_s xi0}; here every series along the path
+(seismic displacement, unit responses, force; :mod:`pviaduct_lite.sampling`) is
+written in the one basis e^{i psi' t} e^{i Omega_k t}, so the components must be
+too.  Mixing the two bases (as this module once did) is invisible at the paper's
+xi0 = 0 and wrong otherwise; the time-domain solver (:mod:`pviaduct_lite.time_domain`) found it, and a
+test now checks that starting the vehicle earlier is a pure shift of time.
 
 h being the response to the distributed load e^{i(omega t - k x)}
 (:mod:`pviaduct_lite.receptance`).  The integral is the paper's DFT on the grid
@@ -68,9 +76,9 @@ class ContactResponse:
 
 
 def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: float,
-                     k_s: float = 0.0, modulus: Modulus | None = None, eps: float = 0.0,
+                     modulus: Modulus | None = None, eps: float = 0.0,
                      batch: int = 4000, cell_solver: MovingLoadCell | None = None,
-                     cell: Cell | None = None) -> ContactResponse:
+                     cell: Cell | None = None, with_end: bool = False) -> ContactResponse:
     """chi_j(xi(t), t) of eq. 3 while the vehicle crosses the cell's beam.
 
     Parameters
@@ -82,8 +90,6 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
         The j of the load components.
     psi_dot : float
         psi' = omega_s - k_s v, rad/s (0 for a constant or weight load).
-    k_s : float
-        Seismic wavenumber in the phase e^{i(k_j - k_s) xi0}, rad/m.
     modulus : callable, optional
         E(omega) (default Cole-Cole); must accept complex omega if eps > 0.
     eps : float
@@ -92,6 +98,9 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
         Frequencies per vectorised block (memory ~ batch * 50 kB).
     cell_solver, cell : optional
         A receptance solver, or the assembled cell to build one on (built once per run).
+    with_end : bool
+        Add the sample at the end of the span (x = L, just before the next joint) to the
+        60 of the paper (ignored if ``cell_solver`` is given: its contacts count).
     """
     check_plane(plane)
     if eps < 0:
@@ -100,7 +109,7 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
     j = np.atleast_1d(np.asarray(harmonics, int))
     if cell_solver is None:
         cell = build_cell(p, plane, modulus) if cell is None else cell
-        cell_solver = MovingLoadCell(cell, stride=p.dt_elements)
+        cell_solver = MovingLoadCell(cell, stride=p.dt_elements, with_end=with_end)
     mlc = cell_solver
     t = (mlc.x - p.xi0) / p.v
     omega = grid.omega
@@ -112,7 +121,7 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
         fp = mlc.frequency_part(we)
         k0 = (we - psi_dot) / p.v
         kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
-        phase = np.exp(1j * (kj - k_s) * p.xi0) if p.xi0 else None
+        phase = np.exp(1j * kj * p.xi0) if p.xi0 else None
         W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
         try:
             acc += mlc.accumulate(fp, k0, j, W, phase)
@@ -130,8 +139,7 @@ def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: flo
 
 
 def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: float,
-                t: NDArray, k_s: float = 0.0, modulus: Modulus | None = None,
-                batch: int = 4000) -> NDArray:
+                t: NDArray, modulus: Modulus | None = None, batch: int = 4000) -> NDArray:
     """chi_j(x, t) at a fixed beam node x (m, any span) for times t (s).
 
     The general form of eq. 3 (no moving observer): used to check the contact
@@ -154,6 +162,6 @@ def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: flo
         k0 = (w - psi_dot) / p.v
         kj = k0 - 2 * np.pi * harmonic / p.L
         H = mlc.receptance(fp, k0, np.array([harmonic]))[:, node, 0]   # (B,)
-        H = H * np.exp(1j * (kj - k_s) * p.xi0) * np.exp(-1j * k0 * n * p.L)
+        H = H * np.exp(1j * kj * p.xi0) * np.exp(-1j * k0 * n * p.L)
         acc += scale * (np.exp(1j * np.outer(t, w)) @ H)
     return acc

@@ -84,11 +84,14 @@ class MovingLoadCell:
         Assembled cell of one plane; its modulus gives s(omega).
     stride : int
         Contact nodes are beam nodes 0, stride, 2 stride, ... < n_beam.
+    with_end : bool
+        Also the beam's last node (x = L, the left side B_0 of the next joint), so that
+        a quantity along the path is known at both ends of the span.
     """
 
     singular_tol = 1e-10
 
-    def __init__(self, cell: Cell, stride: int = 2) -> None:
+    def __init__(self, cell: Cell, stride: int = 2, with_end: bool = False) -> None:
         p = cell.params
         if stride < 1 or p.n_beam % stride:
             raise ValueError(f"stride = {stride} must divide n_beam = {p.n_beam}")
@@ -108,7 +111,10 @@ class MovingLoadCell:
         b = cell.boundary
         self.K0_bb = cell.K0[b][:, b].toarray()
         self.C_bb = cell.C[b][:, b].toarray()
-        self.contacts = np.arange(0, p.n_beam, stride)      # beam nodes under the vehicle
+        self.with_end = bool(with_end)
+        # beam nodes under the vehicle: node 0, the interior ones, and (with_end) node n_beam
+        self.contacts = np.arange(0, p.n_beam + (1 if with_end else 0), stride)
+        self.interior = slice(1, len(self.contacts) - (1 if with_end else 0))
         self.x = self.contacts * self.h
         self._direct_solver = None
 
@@ -132,7 +138,7 @@ class MovingLoadCell:
         Ps, Qs, Rs, Sb = chains.sweep_every(Zb, p.n_beam, self.stride)
         # stored index i <-> m = stride (i + 1) elements; contact c = stride q has a
         # left part of c elements (index q - 1) and a right part of n - c (index Q - q - 1)
-        q = self.contacts[1:] // self.stride
+        q = self.contacts[self.interior] // self.stride
         Q = p.n_beam // self.stride
         Rc, Qc = Rs[q - 1], Qs[q - 1]
         Pr, Qr = Ps[Q - q - 1], Qs[Q - q - 1]
@@ -226,9 +232,12 @@ class MovingLoadCell:
         T0 = fp["T"][0]                                                 # (4, C-1, B)
         out = np.empty((kj.shape[0], len(self.contacts), kj.shape[1]), complex)
         out[:, 0] = U[0] + wb[self.A_bend[0]]
-        xc = self.x[1:]
-        out[:, 1:] = (np.exp(-1j * kj[:, None, :] * xc[None, :, None]) * U[0][:, None, :]
-                      + np.einsum("ecb,ebj->bcj", T0, wb[ends]))
+        xc = self.x[self.interior]
+        out[:, self.interior] = (np.exp(-1j * kj[:, None, :] * xc[None, :, None])
+                                 * U[0][:, None, :] + np.einsum("ecb,ebj->bcj", T0, wb[ends]))
+        if self.with_end:          # e^{-i k_j L} = e^{-i k_0 L}: every harmonic alike
+            out[:, -1] = np.exp(-1j * np.asarray(k0) * self.p.L)[:, None] * U[0] \
+                + wb[self.B_bend[0]]
         for b, i in zip(*np.nonzero(bad)):
             out[b, :, i] = self.direct(fp["omega"][b], kj[b, i])
         return out
@@ -251,10 +260,13 @@ class MovingLoadCell:
         E0 = np.exp(-1j * np.asarray(k0)[:, None] * xc[None, :])      # (B, C)
         out = ((W * E0).T @ U[0]) * np.exp(2j * np.pi * jj[None, :] * xc[:, None] / L)
         out[0] += W[:, 0] @ wb[self.A_bend[0]]
+        if self.with_end:
+            out[-1] += W[:, -1] @ wb[self.B_bend[0]]
         ends = np.concatenate([self.A_bend, self.B_bend])
         T0 = fp["T"][0]                                                 # (4, C-1, B)
+        inner = self.interior
         for e, d in enumerate(ends):
-            out[1:] += (W[:, 1:] * T0[e].T).T @ wb[d]
+            out[inner] += (W[:, inner] * T0[e].T).T @ wb[d]
         for b, i in zip(*np.nonzero(bad)):
             lp = 1.0 if load_phase is None else load_phase[b, i]
             out[:, i] += W[b] * lp * self.direct(fp["omega"][b], kj[b, i])

@@ -106,3 +106,43 @@ def series(coeff: ArrayLike, j: NDArray, t: NDArray, psi_dot: float, v: float,
     """e^{i psi' t} sum_k coeff_k e^{i Omega_k t} at the times t (s)."""
     Om = path_frequencies(j, v, L)
     return np.exp(1j * psi_dot * t) * (np.exp(1j * np.outer(t, Om)) @ np.asarray(coeff))
+
+
+_GAUSS16 = np.polynomial.legendre.leggauss(16)
+
+
+def path_coefficients(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L: float,
+                      j: NDArray) -> NDArray:
+    """Fourier coefficients along the path by integration, not by a DFT of the samples.
+
+    a_k = (1/T) int_{t_0}^{t_0 + T} values(t) e^{-i psi' t} e^{-i Omega_k t} dt over one
+    passage of the span, ``values`` given at the n + 1 equally spaced times
+    t_0 .. t_0 + T (both ends of the span: the last sample is the value just before the
+    joint, the first the value just after the previous one).  The samples are
+    interpolated by quadratics on pairs of intervals (n even) and each panel integrated
+    with 16 Gauss points, exact to round-off for |Omega_k| dt <= pi.  Unlike
+    :func:`fourier_samples`, a quantity that steps at the joint (the path under the
+    wave) does not alias its slowly decaying high harmonics into the low ones.
+    ``values`` has the samples along its first axis; trailing axes go together.
+    """
+    values = np.asarray(values)
+    t = np.asarray(t, float)
+    n = len(t) - 1
+    if n < 2 or n % 2:
+        raise ValueError(f"path_coefficients needs an even number of intervals, got {n}")
+    dt = (t[-1] - t[0]) / n
+    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise ValueError("path_coefficients needs equally spaced times")
+    T = n * dt
+    xg, wg = _GAUSS16
+    s = 0.5 * (xg + 1.0)                                  # in [0, 1] over a panel of 2 dt
+    # quadratic Lagrange basis on the panel's nodes s = 0, 1/2, 1
+    basis = np.stack([2 * (s - 0.5) * (s - 1.0), -4 * s * (s - 1.0), 2 * s * (s - 0.5)])
+    Om = path_frequencies(j, v, L)
+    W = np.zeros((len(Om), n + 1), complex)               # a_k = W[k] . base / T
+    for m in range(n // 2):
+        tq = t[2 * m] + 2 * dt * s                        # the panel's Gauss points
+        W[:, 2 * m:2 * m + 3] += (np.exp(-1j * np.outer(Om, tq)) * (wg * dt)) @ basis.T
+    # the smooth part values e^{-i psi' t} is interpolated
+    base = values * np.exp(-1j * psi_dot * t).reshape((n + 1,) + (1,) * (values.ndim - 1))
+    return (W @ base) / T

@@ -218,3 +218,56 @@ def test_one_run_builds_each_cell_once_and_solves_rayleigh_once(monkeypatch):
     monkeypatch.setattr(rayleigh, "rayleigh_speed", count_speed)
     example.run_example(P.replace(n_freq=601, n_harmonics=5))
     assert calls == {"cells": 2, "rayleigh": 1}
+
+
+@pytest.mark.parametrize("plane", ["in", "out"])
+def test_an_earlier_start_is_a_shift_of_time(plane):
+    """Starting the vehicle one span earlier (xi0 = -L) shifts the whole steady state by
+    T = L/v in time: at the same positions every quantity is the old one times the
+    seismic phase e^{i omega_s T} (time invariance of the harmonically forced system).
+    The time-domain solver (pviaduct_lite.time_domain) exposed that xi0 != 0 once broke this; 1e-9 is
+    round-off of the two frequency integrals."""
+    q = P.replace(k_c=3e8)
+    a = vehicle_response(q, plane)
+    b = vehicle_response(q.replace(xi0=-q.L), plane)
+    fac = np.exp(1j * q.omega_s * q.L / q.v)
+    for m in ("mass", "mss"):
+        for what in ("force", "displacement"):
+            x, y = getattr(a.models[m], what), getattr(b.models[m], what)
+            assert np.abs(y - fac * x).max() < 1e-9 * np.abs(x).max(), (m, what)
+
+
+def test_path_coefficients_of_a_step():
+    """A path that steps at the joint: g(t) = t/T on one passage (a sawtooth), whose
+    exact coefficients are i/(2 pi k) (k != 0) and 1/2.  Integration of the piecewise
+    quadratic interpolant is exact for it; the 60-sample DFT aliases (its k = 29
+    coefficient is off by more than 50 %)."""
+    from pviaduct_lite.sampling import path_coefficients
+
+    T = P.L / P.v
+    t = np.linspace(0.0, T, 61)
+    j = np.arange(-30, 30)
+    exact = np.where(j == 0, 0.5, 1j / (2 * np.pi * np.where(j == 0, 1, j)))
+    a = path_coefficients(t / T, t, 0.0, P.v, P.L, j)
+    assert_allclose(a, exact, atol=1e-13)
+    d = fourier_samples(t[:-1] / T, t[:-1], 0.0, P.v, P.L, j)
+    assert abs(d[j == 29][0] / exact[j == 29][0] - 1) > 0.5
+
+
+def test_integral_path_on_decoupled_spans_matches_the_classical_moving_mass(
+        weight_on_decoupled_spans):
+    """The path's coefficients by integration (the span's end sample included) give
+    the weight family of the moving mass as well as the paper's DFT does: within the
+    same 3e-3 of the classical single span from rest (measured 1.5e-3 against 1.2e-3;
+    with rigid contact the force series carries the kinks' impulses either way)."""
+    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.references import modal_vehicles
+
+    q, _, span = weight_on_decoupled_spans
+    r = vehicle_response(q, "in", modulus=kelvin_voigt(q.E_inf, span["c"]), path="integral",
+                         models=("mass",))
+    cm = modal_vehicles.moving_mass(**span, M=q.M, n_modes=60)
+    w_classical = -np.interp(r.x, cm["x"], cm["w"])
+    w = r.weight["mass"].displacement
+    assert len(r.x) == 60
+    assert np.abs(w.real - w_classical).max() < 3e-3 * np.abs(w_classical).max()

@@ -62,7 +62,7 @@ def test_fryba_moving_force_on_decoupled_spans():
 
     c = 2e-3
     q = decoupled_spans(P.replace(n_freq=15001), bearing=1e14, pier_radius=20.0)
-    r = contact_response(q, "in", [0], 0.0, 0.0, modulus=kelvin_voigt(q.E_inf, c))
+    r = contact_response(q, "in", [0], 0.0, modulus=kelvin_voigt(q.E_inf, c))
     bs = beam_section(q.w_b, q.h_b)
     ref = fryba.moving_force(r.x, r.t, L=q.L, EI=q.E_inf * bs.I_bend_in, mu=q.rho * bs.A,
                                  v=q.v, c=c, n_modes=400)
@@ -74,9 +74,9 @@ def test_fryba_moving_force_on_decoupled_spans():
 def test_quasi_periodicity_of_the_contact_response():
     q = P.replace(n_freq=7501)
     psi = -5.65
-    r = contact_response(q, "out", [0, 2], psi, 0.245)
+    r = contact_response(q, "out", [0, 2], psi)
     c = 17
-    later = response_at(q, "out", 2, psi, r.x[c] + q.L, r.t[c] + q.L / q.v, 0.245)[0]
+    later = response_at(q, "out", 2, psi, r.x[c] + q.L, r.t[c] + q.L / q.v)[0]
     assert_allclose(later, np.exp(1j * psi * q.L / q.v) * r.chi[c, 1], rtol=1e-9)
 
 
@@ -85,8 +85,8 @@ def test_xi0_shift_is_a_time_shift():
     # multiplies every component by e^{i(k_j - k_s) xi0}: for j = 0, psi' = 0 and
     # xi0 = -L the contact response over the cell is unchanged
     q = P.replace(n_freq=7501)
-    a = contact_response(q, "in", [0], 0.0, 0.0)
-    b = contact_response(q.replace(xi0=-q.L), "in", [0], 0.0, 0.0)
+    a = contact_response(q, "in", [0], 0.0)
+    b = contact_response(q.replace(xi0=-q.L), "in", [0], 0.0)
     assert_allclose(b.t, a.t + q.L / q.v)
     assert_allclose(b.chi, a.chi, rtol=1e-8)
 
@@ -98,3 +98,23 @@ def test_sampling_errors():
         sampling(P.replace(dt_elements=7))
     g = sampling(P)
     assert g.period == pytest.approx(60001 * 2 * (32 / 120) / 100, rel=1e-12)  # n_freq dt, ~320 s
+
+
+@pytest.mark.parametrize("plane", ["in", "out"])
+def test_receptance_at_the_span_end_equals_banded_fe_solve(plane):
+    """With the span's last node (B_0, x = L) among the contacts, the receptance there
+    is the banded FE solve's too (same tolerance as at the other contacts)."""
+    mlc = MovingLoadCell(build_cell(P, plane), stride=2, with_end=True)
+    assert mlc.x[-1] == P.L and len(mlc.x) == 61
+    om = np.array([2.0, 18.85, -60.0])
+    k0 = np.array([-0.2, 0.24, 1.1])
+    js = np.array([-30, 0, 29])
+    fp = mlc.frequency_part(om)
+    H = mlc.receptance(fp, k0, js)
+    W = np.exp(1j * np.outer(om, mlc.x / 100.0))
+    assert_allclose(mlc.accumulate(fp, k0, js, W), np.einsum("bc,bcj->cj", W, H),
+                    rtol=1e-12, atol=0)
+    for b in range(len(om)):
+        for i, j in enumerate(js):
+            ref = mlc.direct(om[b], k0[b] - 2 * np.pi * j / P.L)
+            assert np.abs(H[b, :, i] - ref).max() <= 1e-5 * np.abs(ref).max()

@@ -76,7 +76,10 @@ def write_reference() -> None:
             keep = "nbval-check-output" in cell.get("metadata", {}).get("tags", [])
             cell["outputs"] = [o for o in cell.get("outputs", [])
                                if keep and o.get("output_type") == "stream"]
-            cell.get("metadata", {}).pop("execution", None)
+            for key in ("execution", "papermill"):
+                cell.get("metadata", {}).pop(key, None)
+            if "injected-parameters" in cell.get("metadata", {}).get("tags", []):
+                cell["id"] = "injected-parameters"      # a stable id: diffs show results only
         nb["metadata"].pop("papermill", None)
         path.write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n")
         print(f"wrote {path.relative_to(ROOT)}")

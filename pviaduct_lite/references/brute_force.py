@@ -17,6 +17,8 @@ phase e^{ikL}) is not used anywhere.  Only the element blocks of the members
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -47,12 +49,44 @@ class _Chain:
         return self.per * n + 3 * (self.p.n_beam + 1) + 3 * m
 
 
-def _assemble(p: Parameters, plane: str, n_spans: int, ring: bool, E: complex,
-              extra_pier: bool = False):
-    """Global K (at modulus E) and M, spring list handled explicitly."""
+@dataclass
+class SpanChain:
+    """Matrices of many spans numbered globally (SI units).
+
+    ``K_el`` holds the elements at the modulus E of the assembly, ``K_s`` the springs of
+    Table 2 (real, lossless), ``M`` the consistent mass; ``bases`` are the pier-base dofs
+    (three per pier, in the plane's order) and ``piers`` the pier indices, pier n at x = nL.
+    """
+
+    K_el: sp.csr_matrix
+    K_s: sp.csr_matrix
+    M: sp.csr_matrix
+    net: _Chain
+    bases: NDArray
+    piers: list[int]
+
+    @property
+    def K(self) -> sp.csr_matrix:
+        """Elements plus springs."""
+        return (self.K_el + self.K_s).tocsr()
+
+    @property
+    def free(self) -> NDArray:
+        """All dofs but the pier bases."""
+        return np.setdiff1d(np.arange(self.net.n), self.bases)
+
+
+def assemble_spans(p: Parameters, plane: str, n_spans: int, ring: bool, E: complex,
+                   extra_pier: bool = False) -> SpanChain:
+    """Assemble ``n_spans`` spans, each spring of Table 2 added between its own two nodes.
+
+    ``ring`` closes the chain (B_{N-1} tied to A_0 and P_0); ``extra_pier`` adds pier N
+    under the free end B_{N-1} of an open chain (a finite viaduct on N + 1 piers).
+    """
     pl = get_plane(plane)
     net = _Chain(p, n_spans, extra_pier)
     r_, c_, k_, m_ = [], [], [], []
+    sr, sc, sv = [], [], []
 
     def put(idx, Ke, Me):
         rr, cc = np.meshgrid(idx, idx, indexing="ij")
@@ -70,7 +104,8 @@ def _assemble(p: Parameters, plane: str, n_spans: int, ring: bool, E: complex,
     def tie(a, b, kdict):
         for i, d in enumerate(pl.dofs):
             kk = kdict[d]
-            put([a + i, b + i], kk * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 2)))
+            sr.extend([a + i, a + i, b + i, b + i]); sc.extend([a + i, b + i, a + i, b + i])
+            sv.extend([kk, -kk, -kk, kk])
 
     for n in piers:
         P = net.pier(n, p.n_pier)
@@ -83,10 +118,12 @@ def _assemble(p: Parameters, plane: str, n_spans: int, ring: bool, E: complex,
         if n < n_spans:
             tie(net.beam(n, 0), P, ks["rp"])
     r, c = np.concatenate(r_), np.concatenate(c_)
-    K = sp.csr_matrix((np.concatenate(k_).astype(complex), (r, c)), shape=(net.n, net.n))
+    dtype = complex if np.iscomplexobj(E) else float
+    K_el = sp.csr_matrix((np.concatenate(k_).astype(dtype), (r, c)), shape=(net.n, net.n))
+    K_s = sp.csr_matrix((np.asarray(sv, float), (sr, sc)), shape=(net.n, net.n))
     M = sp.csr_matrix((np.concatenate(m_), (r, c)), shape=(net.n, net.n))
     bases = np.concatenate([net.pier(n, 0) + np.arange(3) for n in piers])
-    return K, M, net, bases, piers
+    return SpanChain(K_el=K_el, K_s=K_s, M=M, net=net, bases=bases, piers=piers)
 
 
 def ring_eigenfrequencies(p: Parameters, plane: str, n_spans: int, n_modes: int,
@@ -97,10 +134,10 @@ def ring_eigenfrequencies(p: Parameters, plane: str, n_spans: int, n_modes: int,
     if n_spans < 1:
         raise ValueError("n_spans must be >= 1")
     E = p.E_inf if E is None else E
-    K, M, net, bases, _ = _assemble(p, plane, n_spans, ring=True, E=E)
-    free = np.setdiff1d(np.arange(net.n), bases)
-    Kf = K[free][:, free].real.tocsc()
-    Mf = M[free][:, free].tocsc()
+    ch = assemble_spans(p, plane, n_spans, ring=True, E=float(E))
+    free = ch.free
+    Kf = ch.K[free][:, free].real.tocsc()
+    Mf = ch.M[free][:, free].tocsc()
     return lowest_frequencies(Kf, Mf, n_modes)
 
 
@@ -123,11 +160,12 @@ def finite_viaduct_seismic(p: Parameters, plane: str, n_spans: int,
     w = trace.omega
     modulus = cole_cole_modulus(p) if modulus is None else modulus
     E = complex(modulus(w))
-    K, M, net, bases, piers = _assemble(p, plane, n_spans, ring=False, E=E, extra_pier=True)
-    D = (K - w**2 * M).tocsc()
+    ch = assemble_spans(p, plane, n_spans, ring=False, E=E, extra_pier=True)
+    net, bases = ch.net, ch.bases
+    D = (ch.K - w**2 * ch.M).tocsc()
     n_mid = n_spans // 2
-    ug = np.concatenate([trace.base_at(plane, (n - n_mid) * p.L) for n in piers])
-    free = np.setdiff1d(np.arange(net.n), bases)
+    ug = np.concatenate([trace.base_at(plane, (n - n_mid) * p.L) for n in ch.piers])
+    free = ch.free
     u = np.zeros(net.n, complex)
     u[bases] = ug
     u[free] = spla.spsolve(D[free][:, free], -D[free][:, bases] @ ug)
@@ -147,11 +185,12 @@ def ring_forced_response(p: Parameters, plane: str, n_spans: int, m: int, omega:
     check_plane(plane)
     modulus = cole_cole_modulus(p) if modulus is None else modulus
     E = complex(modulus(omega))
-    K, M, net, bases, piers = _assemble(p, plane, n_spans, ring=True, E=E)
-    D = (K - omega**2 * M).tocsc()
+    ch = assemble_spans(p, plane, n_spans, ring=True, E=E)
+    net, bases = ch.net, ch.bases
+    D = (ch.K - omega**2 * ch.M).tocsc()
     k = 2 * np.pi * m / (n_spans * p.L)
-    ug = np.concatenate([np.asarray(u_base, complex) * np.exp(-1j * k * n * p.L) for n in piers])
-    free = np.setdiff1d(np.arange(net.n), bases)
+    ug = np.concatenate([np.asarray(u_base, complex) * np.exp(-1j * k * n * p.L) for n in ch.piers])
+    free = ch.free
     u = np.zeros(net.n, complex)
     u[bases] = ug
     u[free] = spla.spsolve(D[free][:, free], -D[free][:, bases] @ ug)
