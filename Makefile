@@ -39,7 +39,7 @@ $(STAMP): pyproject.toml $(CONSTRAINTS)
 # The execution cache (jupyter-cache) keys on each notebook's code only; the numerics
 # live in pviaduct_lite/ and data/, so the cache is dropped whenever their content
 # hash changes: a change of the numerics is never served stale.
-NUMERICS_HASH = $(shell cat pviaduct_lite/*.py data/* pyproject.toml | sha256sum | cut -c1-16)
+NUMERICS_HASH = $(shell cat $$(find pviaduct_lite book/_ext -name "*.py" | sort) data/* pyproject.toml | sha256sum | cut -c1-16)
 
 book: $(STAMP)
 	@mkdir -p _build
