@@ -63,6 +63,7 @@ sphinx:
     nb_execution_raise_on_error: true   # notebook errors are build errors
     nb_merge_streams: true
     mathjax_path: mathjax/tex-chtml.js
+    bibtex_default_style: plain         # numbered citations ([1]); the paper has no author for an alpha label
     numfig: true                        # numbered figures and equations
     math_numfig: true
     numfig_secnum_depth: 1              # figures numbered per chapter: Fig. 7.2
