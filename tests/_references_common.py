@@ -4,8 +4,6 @@ import math
 
 import numpy as np
 
-from pviaduct_lite.references import moving_force as mf
-
 # realistic span and vehicle (SI)
 L, EI, MU = 32.0, 4e10 * 1.6875, 2700 * 9.0
 C_KV, V, G = 1e-3, 100.0, 9.81
@@ -16,8 +14,12 @@ ETA_V = 1e5
 BEAM = dict(L=L, EI=EI, mu=MU)
 T = L / V                                        # crossing time, s
 W = (M_V + M_W) * G                              # vehicle weight, N
-W1 = mf.natural_frequencies(1, **BEAM)[0]        # rad/s
-V_CR = W1 * L / math.pi                          # Frýba's critical speed 2 f_1 L
+# First frequency and critical speed by hand, not from the package: sqrt(EI/mu) =
+# sqrt(6.75e10 / 24300) = 5000/3 m^2/s, so Blevins' f_1 = (pi/(2 L^2)) sqrt(EI/mu)
+# = 625 pi / 768 Hz (2.5566 Hz) and Frýba's critical speed v_cr = 2 f_1 L = 625 pi / 12 m/s.
+F1 = 625 * math.pi / 768                         # Hz
+W1 = 2 * math.pi * F1                            # rad/s
+V_CR = 625 * math.pi / 12                        # m/s, 163.62
 
 
 def w_static_mid(F):

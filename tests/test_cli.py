@@ -9,7 +9,6 @@ import pytest
 
 from pviaduct_lite import Parameters
 from pviaduct_lite.cell import build_cell
-from pviaduct_lite.rayleigh import rayleigh_wave
 from pviaduct_lite.seismic import seismic_response
 
 
@@ -24,10 +23,17 @@ def test_seismic_json_matches_the_api(tmp_path):
     assert r.returncode == 0, r.stderr
     d = json.loads(out.read_text())
     p = Parameters.paper().replace(f_s=2.5)
-    w = rayleigh_wave(p)
-    # same numbers as an independent call of the public API (exact: same code path)
-    assert d["c_R"] == pytest.approx(w.c_R, rel=1e-15)
-    assert d["chi_R"] == pytest.approx(w.chi_R, rel=1e-15)
+    # the wave against the soil of Table 1 by hand: c_S = sqrt(mu/rho) = 70.71 m/s, and
+    # c_R/c_S the root in (0, 1) of the rationalized Rayleigh cubic (nu_s = 0.4: g2 = 1/6);
+    # the root finder and the cubic agree to 1e-12 (test_rayleigh)
+    g2 = (1 - 2 * 0.4) / (2 * (1 - 0.4))
+    r = np.roots([1.0, -8.0, 24.0 - 16.0 * g2, -16.0 * (1.0 - g2)])
+    xi = np.sqrt(r[(abs(r.imag) < 1e-12) & (r.real > 0) & (r.real < 1)].real[0])
+    assert d["c_S"] == pytest.approx(np.sqrt(1e7 / 2000), rel=1e-15)
+    assert d["c_R"] == pytest.approx(xi * np.sqrt(1e7 / 2000), rel=1e-12)
+    assert d["k_s"] == pytest.approx(2 * np.pi * 2.5 / d["c_R"] * np.cos(np.pi / 6), rel=1e-14)
+    # the response is the library's (the CLI only serializes it; its physics is tested in
+    # test_seismic): the same numbers from a call in this process
     for plane, q in (("in", "uz"), ("out", "uy")):
         z = seismic_response(p, plane).beam_local(p.L / 2, q)[0]
         assert d[plane]["midspan_displacement"] == pytest.approx([z.real, z.imag], rel=1e-12)

@@ -13,7 +13,8 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from _references_common import L, EI, MU, C_KV, V, BEAM, T, W1, V_CR, rel, w_static_mid
+from _references_common import L, EI, MU, C_KV, V, BEAM, T, F1, W1, V_CR, rel, w_static_mid
+from pviaduct_lite import members
 from pviaduct_lite.references import moving_force as mf
 
 
@@ -56,8 +57,20 @@ def brute_modal(v, c, n_modes, t, method):
 # ----------------------------------------------------------------- helpers
 def test_helpers_and_static_series():
     om = mf.natural_frequencies(3, **BEAM)
-    assert_allclose(om, np.array([1, 4, 9]) * (math.pi / L) ** 2 * math.sqrt(EI / MU), rtol=1e-15)
-    assert mf.speed_parameter(V_CR, **BEAM) == pytest.approx(1.0, rel=1e-15)
+    # Blevins' f_1 = (pi/(2 L^2)) sqrt(EI/mu), worked out by hand for this span (F1);
+    # rel 1e-14: a handful of roundings of 1.1e-16 each
+    assert om[0] / (2 * math.pi) == pytest.approx(F1, rel=1e-14)
+    # FE eigen-solve, 40 cubic Hermite elements with consistent mass: Rayleigh-Ritz lies
+    # above the exact frequencies by (n pi h / L)^4 / 1440 to leading order (2.6e-8 for
+    # n = 1, 2.1e-6 for n = 3), so this resolves om_n to ~1e-10 (n = 1) .. 2e-8 (n = 3)
+    n_el, n = 40, np.arange(1, 4)
+    fe = 2 * math.pi * members.fe_bending_frequencies(EI, MU, L, n_el, "simply-supported", 3)
+    # rtol 0.01: the next order is smaller by O((n pi h / L)^2) <= 0.06, measured <= 0.16 %
+    assert_allclose(fe / om - 1, (n * math.pi / n_el) ** 4 / 1440, rtol=0.01)
+    # Frýba's alpha = v / v_cr, v_cr = 2 f_1 L = 625 pi / 12 m/s by hand (V_CR), so at
+    # v = 100 m/s alpha = 1200 / (625 pi) = 1.92 / pi; rel 1e-14: a handful of roundings
+    assert mf.speed_parameter(V_CR, **BEAM) == pytest.approx(1.0, rel=1e-14)
+    assert mf.speed_parameter(V, **BEAM) == pytest.approx(1.92 / math.pi, rel=1e-14)
     # closed form vs the static modal series sum 2F/(mu L w_n^2) sin sin (n^-4)
     a, x = 0.3 * L, np.linspace(0, L, 9)
     om = mf.natural_frequencies(400, **BEAM)
@@ -122,9 +135,12 @@ def test_moving_force_brute_force(v, c, n_modes, method):
         phi = np.sin(np.arange(1, n_modes + 1) * math.pi * x / L)
         assert rel(q @ phi, q_num @ phi) < 1e-8
     assert rel(q[:, 0], q_num[:, 0]) < 1e-8
-    # moving_force is that series
-    w = mf.moving_force(L / 2, t, **BEAM, v=v, c=c, n_modes=n_modes)
-    assert_allclose(w, q @ np.sin(np.arange(1, n_modes + 1) * math.pi / 2), rtol=1e-13, atol=1e-25)
+    # moving_force itself against the brute force, x and t broadcast to a (3, nt) grid
+    # (replaces a comparison with its own modal sum); 1e-8 as for the modal sums above:
+    # solve_ivp at rtol 1e-10 (measured agreement 2e-11), far below any modelling error
+    x = np.array([L / 2, L / 4, 0.9 * L])[:, None]
+    w = mf.moving_force(x, t, **BEAM, v=v, c=c, n_modes=n_modes)
+    assert rel(w, np.sin(np.arange(1, n_modes + 1) * math.pi * x / L) @ q_num.T) < 1e-8
 
 
 def test_critical_and_overdamped_modes_are_continuous():
@@ -163,9 +179,8 @@ def test_free_vibration_after_exit():
     q = mf.moving_force_modal([T + 0.5, T + 200.0], **BEAM, v=V, c=C_KV, n_modes=5)
     assert np.abs(q[1]).max() < 1e-6 * np.abs(q[0]).max()
     assert mf.moving_force(0.3 * L, -1.0, **BEAM, v=V, c=C_KV) == 0.0
-    # broadcasting of x and t
-    assert mf.moving_force(np.linspace(0, L, 5)[:, None], np.linspace(0, 2 * T, 7), **BEAM,
-                           v=V, c=C_KV, n_modes=20).shape == (5, 7)
+    # (the shape-only check of the broadcasting of x and t was removed: the broadcast
+    # result is compared with the brute force in test_moving_force_brute_force)
 
 
 def test_moving_force_argument_errors():

@@ -9,8 +9,9 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.integrate import simpson
 
-from _references_common import C_KV, V, G, M_V, M_W, K_I, K_II, ETA_V, BEAM, T, W
+from _references_common import C_KV, V, G, M_V, M_W, K_I, K_II, ETA_V, BEAM, T, W, rel
 from pviaduct_lite.references import modal_vehicles as mv, span_chains as sc
 
 
@@ -20,64 +21,82 @@ KEYS = ("z_v", "zdot_v", "d")
 FAST = dict(n_modes=10, dt=T / 40)                # the vehicle needs few beam modes
 
 
-def affine_span_map(kw, scale=(1e-2, 1e-1, 1e-2)):
-    """One span as the affine map of the entry state s = (z_v, z_v', d) (superposition).
+def affine_span_map(kw, chain=sc.moving_sprung_mass_spans, keys=KEYS,
+                    scale=(1e-2, 1e-1, 1e-2)):
+    """One span as the affine map of the entry state s, e.g. (z_v, z_v', d) (superposition).
 
     The beam starts from rest on every span, so exit state = Phi s + b and
-    contact force f(t) = f_b(t) + G(t) s; Phi and G from three runs with g = 0
-    and one unit entry state each, b and f_b from the run from equilibrium.
+    contact force f(t) = f_b(t) + G(t) s; Phi and G from runs with g = 0
+    and one unit entry state each, b and f_b from the run from equilibrium
+    (returned last: the first span of a chain).
     """
-    r = sc.moving_sprung_mass_spans(n_spans=1, **kw)
-    f_b, b = r["f"], np.array([r["vehicle_state_exit"][k] for k in KEYS])
+    base = chain(n_spans=1, **kw)
+    f_b, b = base["f"], np.array([base["vehicle_state_exit"][k] for k in keys])
     G, Phi = [], []
     for i, s in enumerate(scale):
-        state = dict.fromkeys(KEYS, 0.0)
-        state[KEYS[i]] = s
-        r = sc.moving_sprung_mass_spans(n_spans=1, **{**kw, "g": 0.0}, vehicle_state=state)
+        state = dict.fromkeys(keys, 0.0)
+        state[keys[i]] = s
+        r = chain(n_spans=1, **{**kw, "g": 0.0}, vehicle_state=state)
         G.append(r["f"] / s)
-        Phi.append([r["vehicle_state_exit"][k] / s for k in KEYS])
-    return np.array(Phi).T, b, f_b, np.array(G).T
+        Phi.append([r["vehicle_state_exit"][k] / s for k in keys])
+    return np.array(Phi).T, b, f_b, np.array(G).T, base
 
 
 def predicted_periodicity(Phi, b, f_b, G, n_spans):
     """periodicity_history for spans 2..n_spans from the affine map (from equilibrium)."""
-    s_prev, s, h = np.zeros(3), b, []
+    s_prev, s, h = np.zeros_like(b), b, []
     for _ in range(2, n_spans + 1):                  # span k enters with s_(k-1)
         h.append(np.abs(G @ (s - s_prev)).max() / np.abs(f_b + G @ s).max())
         s_prev, s = s, Phi @ s + b
     return np.array(h)
 
 
-@pytest.mark.parametrize("eta_v", [ETA_V, 0.0])
-def test_one_span_chain_is_the_single_span(eta_v):
-    kw = dict(**SPRUNG, c=C_KV, eta_v=eta_v, **FAST)
-    single = mv.moving_sprung_mass(**kw)
-    chain = sc.moving_sprung_mass_spans(n_spans=1, **kw)
-    for key, val in single.items():
-        assert np.array_equal(chain[key], val), key
-    assert math.isnan(chain["periodicity"]) and chain["periodicity_history"].shape == (0,)
-    keys = KEYS if eta_v > 0 else KEYS[:2]
-    assert tuple(chain["vehicle_state_exit"]) == keys
-    assert chain["vehicle_state_exit"]["z_v"] == single["z_v"][-1]
-    # the carried state is the entry state of the next span, in the same variables
-    chain2 = sc.moving_sprung_mass_spans(n_spans=2, **kw)
-    nxt = mv.moving_sprung_mass(**kw, vehicle_state=chain["vehicle_state_exit"])
-    for key, val in nxt.items():
-        assert np.array_equal(chain2[key], val), key
-    assert chain2["periodicity"] == pytest.approx(
-        np.abs(nxt["f"] - single["f"]).max() / np.abs(nxt["f"]).max(), rel=1e-15)
+def test_chain_without_damper_is_the_fast_damper_limit():
+    # Replaces the comparison of a one-span chain with the single-span function (the same
+    # call) and of periodicity with its own formula.  eta_v = 0 carries (z_v, z_v') only,
+    # eta_v > 0 also the node state d; as eta_v -> 0 the node follows at once and the
+    # second chain must tend to the first (limit case), span 2 included.
+    kw = dict(**SPRUNG, c=C_KV, **FAST)
+    s0 = sc.moving_sprung_mass_spans(n_spans=2, **kw, eta_v=0.0)
+    s1 = sc.moving_sprung_mass_spans(n_spans=2, **kw, eta_v=1.0)   # node relaxes at 4e7 1/s
+    # the node lags by tau = eta_v / (k_I + k_II) = 2.5e-8 s: omega tau < 4e-5 of the
+    # dynamic force (0.14 W here) up to the highest beam mode (1.6e3 rad/s), so < 1e-5 W
+    assert np.abs(s0["f"] - s1["f"]).max() < 1e-5 * W
+    assert np.abs(s0["f_V"] - s1["f_V"]).max() < 1e-5 * W
+    assert rel(s0["w"], s1["w"]) < 1e-5              # w responds to f: the same 1e-5
+    # the carried body state is driven by that dynamic force: 1e-5 W / 0.14 W < 1e-4
+    for k in ("z_v", "zdot_v"):
+        assert s0["vehicle_state_exit"][k] == pytest.approx(s1["vehicle_state_exit"][k],
+                                                            rel=1e-4)
+    # the carried state changes span 2 by ~0.13 of max f (periodicity); that change,
+    # known to 2e-5 W (1e-5 W per span), agrees to 2e-5 / 0.13 < 2e-4
+    assert s0["periodicity"] == pytest.approx(s1["periodicity"], rel=2e-4)
 
 
 def test_carried_state_enters_the_next_span():
     kw = dict(**SPRUNG, c=C_KV, eta_v=ETA_V, **FAST)
     r = sc.moving_sprung_mass_spans(n_spans=3, **kw)
-    s = sc.moving_sprung_mass_spans(n_spans=2, **kw)["vehicle_state_exit"]
+    p = sc.moving_sprung_mass_spans(n_spans=2, **kw)              # span 2, before the joint
+    s = p["vehicle_state_exit"]
     assert all(abs(val) > 0 for val in s.values())
-    # at entry: span at rest, wheel at z_w = 0 with z_w' = 0, body and node carried over
-    assert r["w"][0] == 0 and r["wdot"][0] == 0 and np.all(r["q"][0] == 0)
-    assert r["z_v"][0] == s["z_v"] and r["zdot_v"][0] == s["zdot_v"]
-    assert r["f_V"][0] == pytest.approx(M_V * G + K_I * s["d"], rel=1e-14)
-    assert r["f"][0] == pytest.approx(M_W * G + r["f_V"][0], rel=1e-14)
+    # (the entry values w = w' = q = 0, f_V = M_v g + k_I d, f = M_w g + f_V and the
+    # equality of the entry state with s were removed: they are the beam's rest state and
+    # the code's own formulas; the joint is checked from both sides instead)
+    # the suspension force is continuous through the joint (neither the node nor the
+    # wheel, z_w = 0 on the support, jumps); rel 1e-14: the same state, one multiply-add
+    assert r["f_V"][0] == pytest.approx(p["f_V"][-1], rel=1e-14)
+    # body displacement over spans 2 and 3 = integral of its velocity (Simpson, 40
+    # intervals per span); 1e-4: (omega dt)^4/180 < 1e-6 for the body (8 rad/s), the
+    # suspension passes some beam-frequency content (measured 7e-6); a lost z_v would be
+    # ~1 relative
+    dz = simpson(p["zdot_v"], x=p["t"]) + simpson(r["zdot_v"], x=r["t"])
+    assert dz == pytest.approx(r["z_v"][-1] - p["z_v"][0], rel=1e-4)
+    # momentum over spans 2 and 3, the joint included: the joint takes the wheel's momentum
+    # M_w wdot(T) and the wheel enters each span at rest; 3e-4 as below (trapezoid,
+    # dt = T/40), i.e. 330 N s against the body's carried momentum M_v z_v' = 9e3 N s
+    impulse = np.trapezoid(p["f"], p["t"]) + np.trapezoid(r["f"], r["t"]) + M_W * p["wdot"][-1]
+    momentum = M_W * r["wdot"][-1] + M_V * (r["zdot_v"][-1] - p["zdot_v"][0])
+    assert impulse == pytest.approx(2 * W * T - momentum, rel=3e-4)
     # impulse-momentum over the last span: the wheel enters at rest, the body does not
     impulse = np.trapezoid(r["f"], r["t"])
     momentum = M_W * r["wdot"][-1] + M_V * (r["zdot_v"][-1] - r["zdot_v"][0])
@@ -88,14 +107,19 @@ def test_strongly_damped_suspension_converges_geometrically():
     # a 30x stronger damper: zeta ~ 0.2 of the body on a rigid support (about the
     # largest this spring pair allows; the damper is in series with k_I)
     kw = dict(**SPRUNG, c=2e-3, eta_v=3e6, **FAST)
-    Phi, b, f_b, G_t = affine_span_map(kw)
+    Phi, b, f_b, G_t, _ = affine_span_map(kw)
     rho = np.abs(np.linalg.eigvals(Phi)).max()
     assert 0.45 < rho < 0.6
     r8 = sc.moving_sprung_mass_spans(n_spans=8, **kw)
-    r4 = sc.moving_sprung_mass_spans(n_spans=4, **kw)
     h = r8["periodicity_history"]                    # spans 2..8
-    assert r4["periodicity"] == h[2] and r8["periodicity"] == h[-1]
-    assert_allclose(h, predicted_periodicity(Phi, b, f_b, G_t, 8), rtol=1e-5)
+    h_pred = predicted_periodicity(Phi, b, f_b, G_t, 8)
+    # chain and superposition from single spans, all at rtol 1e-9, agree to ~1e-8
+    # (measured); 1e-5 is still far below the change of h from span to span (> 40 %)
+    assert_allclose(h, h_pred, rtol=1e-5)
+    # the reported periodicity is the change into the last span, by superposition (replaces
+    # periodicity == history[-1] and a 4-span chain against history[2], equal by
+    # construction); rtol as for the history
+    assert r8["periodicity"] == pytest.approx(h_pred[-1], rel=1e-5)
     # geometric: an order of magnitude in 4 spans, at the rate of the span map
     assert np.all(np.diff(h) < 0)
     assert h[-1] < 0.1 * h[2]
@@ -109,7 +133,7 @@ N_CHAIN = 60
 
 def test_realistic_row_of_spans_periodic_steady_state():
     kw = dict(**SPRUNG, c=2e-3, eta_v=ETA_V, n_modes=20, dt=T / 40)
-    Phi, b, f_b, G_t = affine_span_map(kw)
+    Phi, b, f_b, G_t, _ = affine_span_map(kw)
     lam = np.linalg.eigvals(Phi)
     rho = np.abs(lam).max()
     # on the bridge the body mode decays with zeta ~ 0.027 (0.010 on a rigid support),
@@ -139,35 +163,49 @@ def test_realistic_row_of_spans_periodic_steady_state():
     assert impulse == pytest.approx(W * T, rel=3e-4)
 
 
-def test_moving_mass_rigid_contact_chain_repeats_the_single_span():
+def test_moving_mass_rigid_contact_chain_repeats_the_first_span():
+    # A rigidly attached mass has no state of its own: it enters every span with
+    # z = w(0, 0) = 0 and z' = 0, so span 3 of a chain must repeat span 1 (replaces the
+    # comparison with the single-span function, the same call).  Exact: the same initial
+    # value problem, so any state handed on would show up as a difference.
     kw = dict(**BEAM, v=V, c=C_KV, M=M_V + M_W, n_modes=20, dt=T / 40)
-    single = mv.moving_mass(**kw)
-    for n in (1, 3):
-        chain = sc.moving_mass_spans(n_spans=n, **kw)
-        for key, val in single.items():
-            assert np.array_equal(chain[key], val), key
-        assert chain["vehicle_state_exit"] == {}
-    assert chain["periodicity"] == 0.0
-    assert np.array_equal(chain["periodicity_history"], [0.0, 0.0])
+    first = sc.moving_mass_spans(n_spans=1, **kw)
+    third = sc.moving_mass_spans(n_spans=3, **kw)
+    for key in ("t", "x", "f", "w", "wdot", "w_mid", "q", "qdot"):
+        assert np.array_equal(third[key], first[key]), key
+    assert third["vehicle_state_exit"] == {}
+    # (periodicity == 0 was removed: for identical spans it is zero by its definition;
+    # the physics, span 3 = span 1, is asserted above)
     with pytest.raises(ValueError, match=r"vehicle_state .*rigid contact"):
         mv.moving_mass(**kw, vehicle_state={"z": 0.0, "zdot": 0.0})
 
 
 def test_moving_mass_contact_spring_carries_its_state():
+    # Replaces comparisons with the single-span function (the same calls) and the entry
+    # values z[0], w[0], f[0] (the initial state): superposition of single spans, and the
+    # mass's momentum and displacement across the joint.
     kw = dict(**BEAM, v=V, c=C_KV, M=M_V + M_W, k_c=1e8, n_modes=10, dt=T / 40)
-    one = sc.moving_mass_spans(n_spans=1, **kw)
-    single = mv.moving_mass(**kw)
-    for key, val in single.items():
-        assert np.array_equal(one[key], val), key
-    s = one["vehicle_state_exit"]
-    assert tuple(s) == ("z", "zdot") and s["z"] == single["z"][-1]
+    M, keys = M_V + M_W, ("z", "zdot")
+    Phi, b, f_b, G_t, one = affine_span_map(kw, chain=sc.moving_mass_spans, keys=keys,
+                                            scale=(1e-2, 1e-1))
     two = sc.moving_mass_spans(n_spans=2, **kw)
-    nxt = mv.moving_mass(**kw, vehicle_state=s)
-    for key, val in nxt.items():
-        assert np.array_equal(two[key], val), key
-    assert two["z"][0] == s["z"] and two["w"][0] == 0
-    assert two["f"][0] == pytest.approx((M_V + M_W) * G + 1e8 * s["z"], rel=1e-14)
+    # span 2 enters with span 1's exit state b: f_2 = f_b + G b, exit Phi b + b; every run
+    # at rtol 1e-9 (f to ~3e-7 W, moving_mass docstring; measured 7e-9 W here)
+    assert np.abs(two["f"] - (f_b + G_t @ b)).max() < 1e-6 * W
+    # the states to ~1e-8 relative at rtol 1e-9 (measured 5e-9)
+    assert_allclose([two["vehicle_state_exit"][k] for k in keys], Phi @ b + b, rtol=1e-6)
+    # a change of 0.75 max f, known to ~2e-6 W (1e-6 W per span): rel 1e-5
+    assert two["periodicity"] == pytest.approx(
+        predicted_periodicity(Phi, b, f_b, G_t, 2)[0], rel=1e-5)
     assert 1e-3 < two["periodicity"] < 1
+    # across the joint (Simpson, 40 intervals per span; the contact spring is continuous
+    # there, so no impulse): M z'(2T) = 2 M g T - int f dt and z(2T) = int z' dt from rest;
+    # 2e-4: (omega dt)^4/180 = 8e-6 for the contact mode (24 rad/s), the net momentum being
+    # 1/14 of the impulse (measured 2e-5); a lost z or z' would be ~1 relative
+    impulse = simpson(one["f"], x=one["t"]) + simpson(two["f"], x=two["t"])
+    assert M * two["zdot"][-1] == pytest.approx(2 * M * G * T - impulse, rel=2e-4)
+    dz = simpson(one["zdot"], x=one["t"]) + simpson(two["zdot"], x=two["t"])
+    assert two["z"][-1] == pytest.approx(dz, rel=2e-4)
 
 
 def test_spans_argument_errors():

@@ -438,10 +438,8 @@ def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_
 
     Parameters
     ----------
-    L, EI, mu, v : float
-        Span (m), bending stiffness (N m^2), mass per length (kg/m), speed (m/s), > 0.
-    c : float
-        Kelvin-Voigt retardation time of the beam, s, >= 0.
+    L, EI, mu, v, c : float
+        The span and its material, as in :func:`moving_mass`.
     M_w, M_v : float
         Lower (wheel/bogie) and upper (body) masses, kg, > 0.
     k_I, k_II : float
