@@ -1,4 +1,5 @@
-"""Command line: ``python -m pviaduct_lite {bands,seismic} --json FILE [--param NAME=VALUE ...]``."""
+"""Command line: ``python -m pviaduct_lite {bands,seismic,example,timedomain} --json FILE
+[--param NAME=VALUE ...]``."""
 
 from __future__ import annotations
 
@@ -63,6 +64,22 @@ def cmd_example(args: argparse.Namespace) -> dict:
     return to_json(run_example(p, eps=args.eps))
 
 
+def cmd_timedomain(args: argparse.Namespace) -> dict:
+    from .time_domain import CHECK_DEFAULTS, compare_with_periodic
+
+    p = Parameters.paper().replace(**CHECK_DEFAULTS).with_strings(args.param or [])
+    if args.spans < 5:
+        raise ParameterError(f"--spans = {args.spans} must be >= 5 (spans to compare after "
+                             "the entry transient)")
+    out = {}
+    for plane in (("in", "out") if args.plane == "both" else (args.plane,)):
+        out[plane] = compare_with_periodic(p, plane, n_spans=args.spans,
+                                           steps_per_sample=args.steps_per_sample,
+                                           path=args.path)
+    out["parameters"] = p.as_dict()
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pviaduct_lite",
                                  description="Periodic viaduct under a Rayleigh wave (SI units).")
@@ -81,10 +98,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                        help="the paper's numerical example: both vehicles, both planes")
     e.add_argument("--eps", type=float, default=0.0,
                    help="exponential window of the frequency integral, 1/s (0 = the paper)")
+    td = sub.add_parser("timedomain", parents=[common],
+                        help="finite viaduct in the time domain against the periodic method "
+                             "(defaults: alpha=1, beta=0.5, eta=0.1 s, k_c=1e9 N/m)")
+    td.add_argument("--spans", type=int, default=25, help="spans of the finite viaduct")
+    td.add_argument("--plane", choices=["in", "out", "both"], default="in")
+    td.add_argument("--steps-per-sample", type=int, default=4,
+                    help="time steps per contact sample (dt = 2 h / v / this)")
+    td.add_argument("--path", choices=["samples", "integral"], default="samples",
+                    help="path coefficients of the periodic method (paper: samples)")
     args = ap.parse_args(argv)
     try:
-        payload = {"bands": cmd_bands, "seismic": cmd_seismic,
-                   "example": cmd_example}[args.command](args)
+        payload = {"bands": cmd_bands, "seismic": cmd_seismic, "example": cmd_example,
+                   "timedomain": cmd_timedomain}[args.command](args)
     except (ParameterError, ValueError, np.linalg.LinAlgError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -439,3 +439,57 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
                             t_enter=t_enter, x=xs, force=force, contact=contact,
                             probe_span=probe_span, probe_nodes=probe_nodes, probe=probe,
                             steps_per_sample=steps_per_sample)
+
+
+# ------------------------------------------------------------------ the end-to-end check
+#: the material and contact of the check: a Zener solid whose loss peaks near 2 Hz (so
+#: that the ramp's transients die within seconds) and a stiff linear contact spring
+CHECK_DEFAULTS: dict[str, float] = {"alpha": 1.0, "beta": 0.5, "eta": 0.1, "k_c": 1.0e9}
+
+
+def compare_with_periodic(p: Parameters, plane: str, n_spans: int = 25,
+                          spans: list[int] | None = None, steps_per_sample: int = 4,
+                          t_enter: float = 4.0, t_ramp: float = 2.0, eps: float = 0.05,
+                          path: str = "samples", absorbing_spans: int = 0) -> dict:
+    """Both vehicles crossing the finite viaduct under the wave, against the periodic method.
+
+    A cosine and a sine run of each vehicle give the complex force and displacement
+    under it at the periodic method's 60 samples of every span crossed; span m is
+    compared with the periodic result times the quasi-periodic factor e^{i psi' m T}
+    (the periodic run starts the vehicle at xi0 = -v t_enter, as the time domain does).
+    Returns per model and span the largest and mean difference relative to the
+    largest periodic value, and the change from the previous span through the same
+    factor (the decay of the entry transient); SI units.
+    """
+    from .coupling import vehicle_response
+
+    cols = [Column(m, ph) for m in ("mass", "mss") for ph in (0.0, -math.pi / 2)]
+    spans = list(range(1, n_spans - 1)) if spans is None else list(spans)
+    if not spans or min(spans) < 0 or max(spans) >= n_spans:
+        raise ValueError(f"spans = {spans} must lie in 0 .. n_spans - 1 = {n_spans - 1}")
+    t_end = t_enter + (max(spans) + 1) * p.L / p.v + 0.01
+    r = simulate(p, plane, n_spans, cols, t_end=t_end, t_enter=t_enter, t_ramp=t_ramp,
+                 steps_per_sample=steps_per_sample, absorbing_spans=absorbing_spans)
+    per = vehicle_response(p.replace(xi0=-p.v * r.t_enter), plane, eps=eps, path=path)
+    factor = np.exp(1j * per.psi_dot * p.L / p.v)
+    out: dict = {"plane": plane, "n_spans": n_spans, "dt": r.dt, "t_enter": r.t_enter,
+                 "x": per.x.tolist(), "models": {}}
+    for i, m in enumerate(("mass", "mss")):
+        rows, prev = [], None
+        for s in spans:
+            idx, _ = r.samples(s)
+            got = {q: getattr(r, q)[idx, 2 * i] + 1j * getattr(r, q)[idx, 2 * i + 1]
+                   for q in ("force", "contact")}
+            ref = {"force": per.models[m].force * factor**s,
+                   "contact": per.models[m].displacement * factor**s}
+            row = {"span": s}
+            for q in ("force", "contact"):
+                d = np.abs(got[q] - ref[q]) / np.abs(ref[q]).max()
+                row[f"{q}_max"], row[f"{q}_mean"] = float(d.max()), float(d.mean())
+            row["transient"] = (float(np.abs(got["force"] - prev * factor).max()
+                                      / np.abs(got["force"]).max()) if prev is not None
+                                else math.nan)
+            prev = got["force"]
+            rows.append(row)
+        out["models"][m] = rows
+    return out

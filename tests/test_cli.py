@@ -65,3 +65,14 @@ def test_bad_parameters_fail_with_a_clear_message(tmp_path, args, needle):
     assert r.returncode == 2
     assert needle in r.stderr
     assert not (tmp_path / "x.json").exists()
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("--param", "alpha=0.18"), "alpha = 0.18 is outside the allowed range alpha = 1"),
+    (("--param", "k_c=inf"), "k_c = inf"),
+    (("--spans", "3"), "--spans = 3"),
+])
+def test_timedomain_bad_input_is_named(tmp_path, args, needle):
+    r = run("timedomain", "--json", str(tmp_path / "t.json"), *args)
+    assert r.returncode == 2 and needle in r.stderr, r.stderr
+    assert not (tmp_path / "t.json").exists()
