@@ -1,4 +1,4 @@
-"""Benchmark: ``python -m pviaduct_lite.bench [--repeat N] [--skip-example]``.
+"""Benchmark: ``python -m pviaduct_lite.bench [--repeat N] [--skip-example] [--skip-time-domain]``.
 
 Measures, on this machine:
 
@@ -10,7 +10,10 @@ Measures, on this machine:
    time and peak resident memory;
 3. the speed-up of the vectorised unit-load computation over the straightforward
    method (one sparse solve per frequency and per harmonic), both run in the same
-   process on the same reduced frequency grid, and their agreement.
+   process on the same reduced frequency grid, and their agreement;
+4. the time-domain check (:mod:`pviaduct_lite.time_domain`, 25 spans, both vehicles,
+   cosine and sine runs) against the periodic method for the same result, each in a
+   fresh process: wall time, peak memory, ratio.
 
 Writes ``bench_output/bench.json`` and ``bench_output/bench.png``.
 """
@@ -100,6 +103,46 @@ def example_cost() -> dict:
     return res
 
 
+def run_time_domain_child(what: str, n_spans: int) -> None:
+    """One side of the time-domain check, in-plane, both vehicles (child process):
+    ``what`` = 'time' (the finite viaduct, cosine and sine runs) or 'periodic'."""
+    import resource
+
+    from .coupling import vehicle_response
+    from .time_domain import CHECK_DEFAULTS, Column, simulate
+
+    p = Parameters.paper().replace(**CHECK_DEFAULTS)
+    t_enter = 4.0
+    t0 = time.perf_counter()
+    if what == "time":
+        cols = [Column(m, ph) for m in ("mass", "mss") for ph in (0.0, -np.pi / 2)]
+        simulate(p, "in", n_spans, cols, t_end=t_enter + (n_spans - 1) * p.L / p.v,
+                 t_enter=t_enter)
+    else:
+        vehicle_response(p.replace(xi0=-p.v * t_enter), "in", eps=0.05)
+    sec = time.perf_counter() - t0
+    print(json.dumps({"seconds": sec,
+                      "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
+
+
+def time_domain_cost(n_spans: int = 25) -> dict:
+    """The time-domain check against the periodic method for the same result (both
+    vehicles, in-plane, every span's 60 samples), each in a fresh process: wall time,
+    peak memory and their ratio."""
+    import subprocess
+    import sys
+
+    out: dict = {"n_spans": n_spans}
+    for what in ("time", "periodic"):
+        r = subprocess.run([sys.executable, "-c",
+                            "from pviaduct_lite.bench import run_time_domain_child; "
+                            f"run_time_domain_child({what!r}, {n_spans})"],
+                           capture_output=True, text=True, check=True)
+        out[what] = json.loads(r.stdout.strip().splitlines()[-1])
+    out["time_over_periodic"] = out["time"]["seconds"] / out["periodic"]["seconds"]
+    return out
+
+
 def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
     """Vectorised eq. 3 against one sparse solve per frequency and per harmonic.
 
@@ -174,11 +217,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=300)
     ap.add_argument("--skip-example", action="store_true", help="skip the full example")
+    ap.add_argument("--skip-time-domain", action="store_true",
+                    help="skip the time-domain check's cost")
     args = ap.parse_args()
     result = run(args.repeat)
     result["speedup"] = speedup()
     if not args.skip_example:
         result["example"] = example_cost()
+    if not args.skip_time_domain:
+        result["time_domain"] = time_domain_cost()
     d = output_dir("bench_output")
     (d / "bench.json").write_text(json.dumps(result, indent=1))
     plot(result, d / "bench.png")
@@ -199,6 +246,13 @@ def main() -> None:
         e = result["example"]
         print(f"full example (both vehicles, both planes, paper size): {e['seconds']:.1f} s wall, "
               f"peak memory {e['peak_rss_bytes'] / 2**20:.0f} MiB")
+    if "time_domain" in result:
+        e = result["time_domain"]
+        print(f"time-domain check, in-plane, both vehicles, {e['n_spans']} spans: "
+              f"{e['time']['seconds']:.1f} s, {e['time']['peak_rss_bytes'] / 2**20:.0f} MiB; "
+              f"periodic method for the same result {e['periodic']['seconds']:.1f} s, "
+              f"{e['periodic']['peak_rss_bytes'] / 2**20:.0f} MiB; "
+              f"ratio x{e['time_over_periodic']:.2f}")
     print(f"wrote {d / 'bench.json'} and {d / 'bench.png'}")
 
 

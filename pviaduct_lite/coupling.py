@@ -142,9 +142,11 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     if integral:
         s_hat = path_coefficients(us, t, psi, p.v, p.L, j)
         c = path_coefficients(contact.chi, t, psi, p.v, p.L, j).T    # c[j, k]
-    else:
-        s_hat = fourier_samples(us, t, psi, p.v, p.L, j)
-        c = fourier_samples(contact.chi, t, psi, p.v, p.L, j).T      # c[j, k]
+    else:                          # the DFT of the 60 samples (without an end sample)
+        n = len(t) - 1 if has_end else len(t)
+        t_path = t[:n]
+        s_hat = fourier_samples(us[:n], t_path, psi, p.v, p.L, j)
+        c = fourier_samples(contact.chi[:n], t_path, psi, p.v, p.L, j).T      # c[j, k]
     if has_end:                    # the results at the paper's 60 samples
         x, t, us = x[:-1], t[:-1], us[:-1]
         contact = ContactResponse(x=x, t=t, j=contact.j, chi=contact.chi[:-1],
@@ -169,7 +171,7 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
         c0 = contact_response(p, plane, jw, 0.0, eps=eps, cell_solver=mlc)
         coefficients = path_coefficients if integral else fourier_samples
-        cw = coefficients(c0.chi, t_path, 0.0, p.v, p.L, jw).T
+        cw = coefficients(c0.chi[:len(t_path)], t_path, 0.0, p.v, p.L, jw).T
         chi0 = c0.chi[:len(t)]
         for m in models:
             it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),

@@ -271,3 +271,18 @@ def test_integral_path_on_decoupled_spans_matches_the_classical_moving_mass(
     w = r.weight["mass"].displacement
     assert len(r.x) == 60
     assert np.abs(w.real - w_classical).max() < 3e-3 * np.abs(w_classical).max()
+
+
+def test_samples_path_ignores_an_end_sample():
+    """Contact responses computed with the span's end sample give the paper's DFT result
+    unchanged when the path is taken from the 60 samples (the end is not a 61st sample)."""
+    from pviaduct_lite.frequency_integral import contact_response
+    from pviaduct_lite.sampling import harmonics_for
+
+    q = P.replace(k_c=3e8)
+    r0 = vehicle_response(q, "in")
+    j = harmonics_for(q.n_harmonics, 60)
+    ce = contact_response(q, "in", j, r0.psi_dot, with_end=True)
+    r1 = vehicle_response(q, "in", contact=ce)
+    for m in ("mass", "mss"):
+        assert_allclose(r1.models[m].force, r0.models[m].force, rtol=1e-12)
