@@ -136,17 +136,19 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         raise ValueError("path = 'integral' needs contact responses with the span's end "
                          "(contact_response(..., with_end=True))")
     x, t = contact.x, contact.t
-    t_path = t                     # the times of the samples the coefficients use
+    # the path's Fourier coefficients: the integral over the samples with the span's end,
+    # or the paper's DFT of the 60 samples (an end sample, if given, left out)
+    n = len(t) - 1 if has_end and not integral else len(t)
+    t_path = t[:n]
+
+    def coefficients(values: NDArray, psi_dot: float, jj: NDArray) -> NDArray:
+        take = path_coefficients if integral else fourier_samples
+        return take(values[:n], t_path, psi_dot, p.v, p.L, jj)
+
     cr = seismic_response(p, plane, trace, cell=cell)
     us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
-    if integral:
-        s_hat = path_coefficients(us, t, psi, p.v, p.L, j)
-        c = path_coefficients(contact.chi, t, psi, p.v, p.L, j).T    # c[j, k]
-    else:                          # the DFT of the 60 samples (without an end sample)
-        n = len(t) - 1 if has_end else len(t)
-        t_path = t[:n]
-        s_hat = fourier_samples(us[:n], t_path, psi, p.v, p.L, j)
-        c = fourier_samples(contact.chi[:n], t_path, psi, p.v, p.L, j).T      # c[j, k]
+    s_hat = coefficients(us, psi, j)
+    c = coefficients(contact.chi, psi, j).T                           # c[j, k]
     if has_end:                    # the results at the paper's 60 samples
         x, t, us = x[:-1], t[:-1], us[:-1]
         contact = ContactResponse(x=x, t=t, j=contact.j, chi=contact.chi[:-1],
@@ -154,15 +156,19 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     omega_k = path_frequencies(j, p.v, p.L) + psi
     out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
                       j=j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr)
+    def force_samples(f_hat, w_hat, w, series_of):
+        """The force at the samples: its series, or (integral path, contact spring)
+        k_c (z - w) with the body's smooth motion z_k = w_k + f_k / k_c as a series
+        and the exact displacement w under it."""
+        if integral and np.isfinite(p.k_c):
+            return p.k_c * (series_of(w_hat + f_hat / p.k_c) - w)
+        return series_of(f_hat)
+
     for m in models:
         it = solve_interaction(p, m, j, c, s_hat, omega_k)
         induced = contact.chi @ it.f_hat
         w = us + induced
-        force = out.series(it.f_hat)
-        if integral and np.isfinite(p.k_c):
-            # z_k = w_k + f_k / k_c: the body's motion, smooth, its series converges
-            z_hat = s_hat + c.T @ it.f_hat + it.f_hat / p.k_c
-            force = p.k_c * (out.series(z_hat) - w)
+        force = force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
         out.models[m] = ModelResult(it, force, w, induced)
     if p.include_weight and plane == "in":
         # the weight is real: keep the harmonic set symmetric (drop an unpaired
@@ -170,16 +176,16 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         jw = j if -j.min() == j.max() else j[j > j.min()]
         mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
         c0 = contact_response(p, plane, jw, 0.0, eps=eps, cell_solver=mlc)
-        coefficients = path_coefficients if integral else fourier_samples
-        cw = coefficients(c0.chi[:len(t_path)], t_path, 0.0, p.v, p.L, jw).T
-        chi0 = c0.chi[:len(t)]
+        cw = coefficients(c0.chi, 0.0, jw).T
+        chi0 = c0.chi[:len(x)]
+
+        def weight_series(a: NDArray) -> NDArray:
+            return series(a, jw, t, 0.0, p.v, p.L)
+
         for m in models:
             it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
                                    path_frequencies(jw, p.v, p.L), gravity=-p.g)
             induced = chi0 @ it.f_hat
-            force = series(it.f_hat, jw, t, 0.0, p.v, p.L)
-            if integral and np.isfinite(p.k_c):
-                z_hat = cw.T @ it.f_hat + it.f_hat / p.k_c
-                force = p.k_c * (series(z_hat, jw, t, 0.0, p.v, p.L) - induced)
+            force = force_samples(it.f_hat, cw.T @ it.f_hat, induced, weight_series)
             out.weight[m] = ModelResult(it, force, induced, induced)
     return out

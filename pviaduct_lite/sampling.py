@@ -87,6 +87,12 @@ def path_frequencies(j: ArrayLike, v: float, L: float) -> NDArray:
     return 2 * np.pi * np.asarray(j) * v / L
 
 
+def _without_phase(values: ArrayLike, t: NDArray, psi_dot: float) -> NDArray:
+    """values e^{-i psi' t}: the span-periodic part, samples along the first axis."""
+    values = np.asarray(values)
+    return values * np.exp(-1j * psi_dot * t).reshape((len(t),) + (1,) * (values.ndim - 1))
+
+
 def fourier_samples(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L: float,
                     j: NDArray) -> NDArray:
     """Coefficients a_k (k in j) with values(t) = e^{i psi' t} sum_k a_k e^{i Omega_k t}.
@@ -95,8 +101,7 @@ def fourier_samples(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L: 
     times t = t0 + c T/n); trailing axes are transformed together.
     """
     n = len(t)
-    values = np.asarray(values)
-    base = values * np.exp(-1j * psi_dot * t).reshape((n,) + (1,) * (values.ndim - 1))
+    base = _without_phase(values, t, psi_dot)
     E = np.exp(-1j * path_frequencies(j, v, L)[None, :] * t[:, None])     # (n, K)
     return (E.T @ base) / n
 
@@ -125,7 +130,6 @@ def path_coefficients(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L
     wave) does not alias its slowly decaying high harmonics into the low ones.
     ``values`` has the samples along its first axis; trailing axes go together.
     """
-    values = np.asarray(values)
     t = np.asarray(t, float)
     n = len(t) - 1
     if n < 2 or n % 2:
@@ -144,5 +148,4 @@ def path_coefficients(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L
         tq = t[2 * m] + 2 * dt * s                        # the panel's Gauss points
         W[:, 2 * m:2 * m + 3] += (np.exp(-1j * np.outer(Om, tq)) * (wg * dt)) @ basis.T
     # the smooth part values e^{-i psi' t} is interpolated
-    base = values * np.exp(-1j * psi_dot * t).reshape((n + 1,) + (1,) * (values.ndim - 1))
-    return (W @ base) / T
+    return (W @ _without_phase(values, t, psi_dot)) / T

@@ -41,7 +41,7 @@ Finite Element Method*, Dover 2000, ch. 9 (Newmark family, stability).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -93,6 +93,23 @@ def contact_frequency(p: Parameters) -> float:
     """Highest natural frequency of a vehicle body on the contact spring over a rigid
     beam, rad/s: sqrt(k_c / M_w) (the bogie; the moving mass M is heavier)."""
     return math.sqrt(p.k_c / min(p.M, p.M_w))
+
+
+# ------------------------------------------------------------------ Newmark
+def newmark_update(u1: NDArray, u0: NDArray, v0: NDArray, a0: NDArray, dt: float
+                   ) -> tuple[NDArray, NDArray]:
+    """Acceleration and velocity at the new step from the new displacement, average
+    acceleration (beta_N = 1/4, gamma_N = 1/2):
+    a1 = 4/dt^2 (u1 - u0) - 4/dt v0 - a0,  v1 = v0 + dt/2 (a0 + a1)."""
+    a1 = 4.0 / dt**2 * (u1 - u0) - 4.0 / dt * v0 - a0
+    return a1, v0 + 0.5 * dt * (a0 + a1)
+
+
+def newmark_history(u0: NDArray, v0: NDArray, a0: NDArray, dt: float
+                    ) -> tuple[NDArray, NDArray]:
+    """The old state's share of the new inertia and damping forces:
+    M (4/dt^2 u0 + 4/dt v0 + a0) and C (2/dt u0 + v0) are M and C times these."""
+    return 4.0 / dt**2 * u0 + 4.0 / dt * v0 + a0, 2.0 / dt * u0 + v0
 
 
 # ------------------------------------------------------------------ ramp
@@ -237,7 +254,6 @@ class TimeDomainResult:
     probe_nodes: NDArray
     probe: NDArray
     steps_per_sample: int
-    extra: dict = field(default_factory=dict)
 
     def samples(self, span: int) -> tuple[NDArray, NDArray]:
         """Step indices and positions of the contact samples over span ``span``: the
@@ -325,8 +341,8 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     A = (2 * p.eta - dt) / (2 * p.eta + dt)
     B = dt / (2 * p.eta + dt)
     Kp = (vd.K_s + (1.0 - cz * B) * vd.K_inf).tocsr()
-    a0, a1 = 4.0 / dt**2, 2.0 / dt
-    S_all = (a0 * vd.M + a1 * vd.C + Kp).tocsr()
+    c_m, c_d = 4.0 / dt**2, 2.0 / dt             # Newmark's factors on M and C
+    S_all = (c_m * vd.M + c_d * vd.C + Kp).tocsr()
     S = S_all[free][:, free].tocsc()
     lu = spla.splu(S)
     M_ff, C_ff = vd.M[free][:, free].tocsr(), vd.C[free][:, free].tocsr()
@@ -354,11 +370,14 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     veh = [vehicle_dofs(p, c.model) if c.model else None for c in columns]
     kc = p.k_c
     Wg = {}
+    kappa = np.zeros(ncol)          # the vehicle condensed on the contact: kappa n n^T
     for i, vh in enumerate(veh):
         if vh is not None:
-            Dv = a0 * vh.M + a1 * vh.C + vh.K
+            Dv = c_m * vh.M + c_d * vh.C + vh.K
             Dv[0, 0] += kc
-            Wg[i] = dict(D=Dv, Dinv=np.linalg.inv(Dv),
+            Dinv = np.linalg.inv(Dv)
+            kappa[i] = kc * (1.0 - kc * Dinv[0, 0])
+            Wg[i] = dict(Dinv=Dinv,
                          W=(-p.g * np.diag(vh.M) if (p.include_weight and plane == "in")
                             else np.zeros(vh.n)),
                          z=np.zeros(vh.n), zd=np.zeros(vh.n), zdd=np.zeros(vh.n))
@@ -380,10 +399,11 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
         tk = t[k]
         ub1, vb1, ab1 = base_state(tk)
         uf0, vf0, af0 = u[free], v[free], a[free]
-        rhs = (M_ff @ (a0 * uf0 + 4.0 / dt * vf0 + af0) + C_ff @ (a1 * uf0 + vf0)
-               + cz * (Kinf_f @ (A * xi + B * u)) - M_fb @ ab1 - Kp_fb @ ub1)
-        x = v_pos = p.v * (tk - t_enter)
-        on = k >= k_enter and 0.0 <= v_pos < vd.length
+        hm, hc = newmark_history(uf0, vf0, af0, dt)
+        rhs = (M_ff @ hm + C_ff @ hc + cz * (Kinf_f @ (A * xi + B * u))
+               - M_fb @ ab1 - Kp_fb @ ub1)
+        x = p.v * (tk - t_enter)
+        on = k >= k_enter and 0.0 <= x < vd.length
         if on and active_cols:
             dofs, wts, dwts = vd.contact_vector(x)
             nf = np.zeros(len(free))
@@ -400,15 +420,12 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
                     st["z"] = w0[i] + zs
                     st["zd"] = np.full(veh[i].n, wd0[i])
                     st["zdd"] = np.zeros(veh[i].n)
-            kappa = np.zeros(ncol)
             radd = np.zeros(ncol)
             for i in active_cols:
                 st, vh = Wg[i], veh[i]
-                q = (vh.M @ (a0 * st["z"] + 4.0 / dt * st["zd"] + st["zdd"])
-                     + vh.C @ (a1 * st["z"] + st["zd"]) + st["W"])
-                st["q"] = q
-                kappa[i] = kc * (1.0 - kc * st["Dinv"][0, 0])
-                radd[i] = kc * (st["Dinv"][0] @ q)
+                zm, zc = newmark_history(st["z"], st["zd"], st["zdd"], dt)
+                st["q"] = vh.M @ zm + vh.C @ zc + st["W"]
+                radd[i] = kc * (st["Dinv"][0] @ st["q"])
             sol = lu.solve(np.column_stack([rhs + nf[:, None] * radd[None, :], nf]))
             Y, wv = sol[:, :ncol], sol[:, ncol]
             nY = nf @ Y
@@ -416,18 +433,16 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
             nu = nf @ uf1
             for i in active_cols:
                 st, vh = Wg[i], veh[i]
-                z1 = st["Dinv"] @ (st["q"] + kc * nu[i] * np.eye(vh.n)[0])
-                zdd1 = a0 * (z1 - st["z"]) - 4.0 / dt * st["zd"] - st["zdd"]
-                st["zd"] = st["zd"] + 0.5 * dt * (st["zdd"] + zdd1)
-                st["z"], st["zdd"] = z1, zdd1
+                z1 = st["Dinv"] @ st["q"] + kc * nu[i] * st["Dinv"][:, 0]
+                zdd1, zd1 = newmark_update(z1, st["z"], st["zd"], st["zdd"], dt)
+                st["z"], st["zd"], st["zdd"] = z1, zd1, zdd1
                 force[k, i] = kc * (z1[0] - nu[i])
             contact[k] = nu
             xs[k] = x
         else:
             uf1 = lu.solve(rhs)
         on_prev = on
-        af1 = a0 * (uf1 - uf0) - 4.0 / dt * vf0 - af0
-        vf1 = vf0 + 0.5 * dt * (af0 + af1)
+        af1, vf1 = newmark_update(uf1, uf0, vf0, af0, dt)
         u_new = u.copy()
         u_new[free], u_new[bases] = uf1, ub1
         xi = A * xi + B * (u + u_new)
@@ -478,7 +493,7 @@ def compare_with_periodic(p: Parameters, plane: str, n_spans: int = 25,
         rows, prev = [], None
         for s in spans:
             idx, _ = r.samples(s)
-            got = {q: getattr(r, q)[idx, 2 * i] + 1j * getattr(r, q)[idx, 2 * i + 1]
+            got = {q: r.complex_pair(getattr(r, q)[idx], 2 * i, 2 * i + 1)
                    for q in ("force", "contact")}
             ref = {"force": per.models[m].force * factor**s,
                    "contact": per.models[m].displacement * factor**s}
