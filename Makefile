@@ -39,8 +39,8 @@ $(STAMP): pyproject.toml $(CONSTRAINTS)
 # The execution cache (jupyter-cache) keys on each notebook's code only; the numerics
 # live in pviaduct_lite/ and data/, so the cache is dropped whenever their content
 # hash changes: a change of the numerics is never served stale.  The same hash guards
-# the sweep engine's point cache (pviaduct_lite/provenance.py, standard library only).
-NUMERICS_HASH = $(shell $(PYTHON) pviaduct_lite/provenance.py)
+# the sweep engine's point cache (pviaduct_lite/files/provenance.py, standard library only).
+NUMERICS_HASH = $(shell $(PYTHON) pviaduct_lite/files/provenance.py)
 
 book: $(STAMP)
 	@mkdir -p _build

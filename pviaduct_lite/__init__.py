@@ -8,4 +8,4 @@ the Floquet transform and Fourier series of the interaction force.  SI units
 
 __version__ = "0.1.0"
 
-from .parameters import Parameters, ParameterError  # noqa: F401
+from .model.parameters import Parameters, ParameterError  # noqa: F401

@@ -1,7 +1,7 @@
-"""``python -m pviaduct_lite``: see :mod:`pviaduct_lite.cli`."""
+"""``python -m pviaduct_lite``: see :mod:`pviaduct_lite.interfaces.cli`."""
 
 import sys
 
-from .cli import main
+from .interfaces.cli import main
 
 sys.exit(main())

@@ -6,11 +6,11 @@ import scipy.sparse.linalg as spla
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq
 
-from pviaduct_lite import bands, floquet
+from pviaduct_lite.periodic import bands, floquet
 from pviaduct_lite.references import brute_force
-from pviaduct_lite.cell import build_cell, springs
-from pviaduct_lite.planes import DOF_NAMES
-from pviaduct_lite.parameters import Parameters
+from pviaduct_lite.periodic.cell import build_cell, springs
+from pviaduct_lite.model.planes import DOF_NAMES
+from pviaduct_lite.model.parameters import Parameters
 
 EPS = np.finfo(float).eps
 P = Parameters.paper()
@@ -149,7 +149,7 @@ def test_residual(cells, solvers, rng, plane):
 def test_solver_scales_with_modulus(cells):
     # the solve must use s(omega) = E(omega)/E_ref: compare with a cell whose modulus is
     # a real constant equal to E(omega) at this frequency (pure round-off difference)
-    from pviaduct_lite.material import cole_cole_modulus, elastic
+    from pviaduct_lite.model.material import cole_cole_modulus, elastic
     w, k = 2 * np.pi * 3.0, 0.5 / P.L
     E_w = complex(cole_cole_modulus(P)(w))
     c_el = build_cell(P, "in", modulus=elastic(E_w.real))

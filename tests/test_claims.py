@@ -1,4 +1,4 @@
-"""The claim map's point quantities (pviaduct_lite.claims) against independent computations.
+"""The claim map's point quantities (pviaduct_lite.studies.claims) against independent computations.
 
 * the deck acceleration chi_tt of the frequency integral against a second difference
   in time of the fixed-point response (response_at), all frequencies kept;
@@ -19,10 +19,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from pviaduct_lite import claims, frequency_integral
-from pviaduct_lite.example import run_example
-from pviaduct_lite.parameters import ParameterError, Parameters
-from pviaduct_lite.sampling import sampling
+from pviaduct_lite.studies import claims
+from pviaduct_lite.periodic import frequency_integral
+from pviaduct_lite.studies.example import run_example
+from pviaduct_lite.model.parameters import ParameterError, Parameters
+from pviaduct_lite.periodic.sampling import sampling
 
 TINY = Parameters.paper().replace(n_beam=12, n_pier=4, n_freq=601, n_harmonics=3, k_c=3e8)
 NUM = claims.Numerics(eps=0.3, path="integral")
@@ -145,7 +146,7 @@ def test_numerics_and_point_checks_name_the_problem():
 
 def test_span_frequency_is_blevins_with_the_modulus_at_that_frequency():
     p = Parameters.paper()
-    from pviaduct_lite.sections import beam_section
+    from pviaduct_lite.model.sections import beam_section
     sec = beam_section(p.w_b, p.h_b)
 
     def closed(E):
@@ -155,7 +156,7 @@ def test_span_frequency_is_blevins_with_the_modulus_at_that_frequency():
     assert_allclose(claims.span_frequency(p.replace(beta=1.0)), closed(p.E_inf), rtol=1e-13)
     f = claims.span_frequency(p)
     assert closed(p.beta * p.E_inf) < f < closed(p.E_inf)       # E_0 < Re E < E_inf
-    from pviaduct_lite.material import cole_cole_modulus
+    from pviaduct_lite.model.material import cole_cole_modulus
     E = float(np.real(cole_cole_modulus(p)(np.array([2 * math.pi * f]))[0]))
     assert_allclose(f, closed(E), rtol=1e-10)                      # the fixed point
 
@@ -165,7 +166,7 @@ def test_unloading_limit_amplitude_reaches_the_limit():
     ex = run_example(TINY.replace(f_s=2.0, theta_s=40.0, include_weight=True), eps=0.3,
                      path="integral", acceleration=True)
     r = ex.planes["in"]
-    from pviaduct_lite.contact import ContactLoss, static_wheel_load
+    from pviaduct_lite.studies.contact import ContactLoss, static_wheel_load
     for m in ("mass", "mss"):
         loss = ContactLoss(model=m, x=r.x, f_weight=np.real(r.weight[m].force),
                            f_seismic=r.models[m].force, Gamma_a=TINY.Gamma_a,

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from pviaduct_lite import Parameters
-from pviaduct_lite.cell import build_cell
-from pviaduct_lite.seismic import seismic_response
+from pviaduct_lite.periodic.cell import build_cell
+from pviaduct_lite.periodic.seismic import seismic_response
 
 
 def run(*args):
@@ -49,7 +49,7 @@ def test_bands_json(tmp_path):
     f = np.array(d["frequencies_Hz"])
     assert f.shape == (3, 4) and np.all(np.diff(f, axis=1) >= 0)
     # the lowest out-of-plane band at k = 0 from the library directly
-    from pviaduct_lite.bands import floquet_eigenfrequencies
+    from pviaduct_lite.periodic.bands import floquet_eigenfrequencies
     f0 = floquet_eigenfrequencies(build_cell(Parameters.paper(), "out"), 0.0, 4)
     assert np.allclose(f[0], f0, rtol=1e-9)
 

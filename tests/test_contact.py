@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pviaduct_lite import Parameters
-from pviaduct_lite.contact import ContactLoss, static_wheel_load, unloading_ratio
+from pviaduct_lite.studies.contact import ContactLoss, static_wheel_load, unloading_ratio
 
 
 def loss(fw, fs, gamma=0.01, Q=1.0e6):

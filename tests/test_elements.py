@@ -7,7 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.special import zeta
 
-from pviaduct_lite import elements, members, sections
+from pviaduct_lite.model import elements, members, sections
 
 EPS = np.finfo(float).eps
 E, RHO = 4.0e10, 2700.0

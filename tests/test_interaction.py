@@ -9,11 +9,11 @@ import pytest
 from numpy.testing import assert_allclose
 
 from pviaduct_lite import Parameters
-from pviaduct_lite.coupling import vehicle_response
-from pviaduct_lite.interaction import InteractionError, solve_interaction, suspension_compliance
-from pviaduct_lite.planes import PLANES
-from pviaduct_lite.rayleigh import seismic_trace
-from pviaduct_lite.sampling import fourier_samples, harmonics_for, series
+from pviaduct_lite.periodic.coupling import vehicle_response
+from pviaduct_lite.periodic.interaction import InteractionError, solve_interaction, suspension_compliance
+from pviaduct_lite.model.planes import PLANES
+from pviaduct_lite.periodic.rayleigh import seismic_trace
+from pviaduct_lite.periodic.sampling import fourier_samples, harmonics_for, series
 
 # a coarse frequency grid: the checks compare solutions computed on the same grid
 P = Parameters.paper().replace(n_freq=3001)
@@ -144,7 +144,7 @@ def weight_on_decoupled_spans():
     """The weight family of both vehicles on decoupled simply supported spans
     (Kelvin-Voigt c = 2e-3 s), and the span data of the classical references."""
     from pviaduct_lite.references.limits import decoupled_spans
-    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.model.material import kelvin_voigt
 
     c = 2e-3
     q = decoupled_spans(Parameters.paper().replace(n_freq=15001, include_weight=True),
@@ -201,7 +201,8 @@ def test_weight_on_decoupled_spans_matches_the_classical_mss_steady_state(
 def test_one_run_builds_each_cell_once_and_solves_rayleigh_once(monkeypatch):
     """The run of both planes assembles one cell per plane and solves the Rayleigh
     equation once (the trace is built once and passed down)."""
-    from pviaduct_lite import cell, example, rayleigh
+    from pviaduct_lite.periodic import cell, rayleigh
+    from pviaduct_lite.studies import example
 
     calls = {"cells": 0, "rayleigh": 0}
     springs, speed = cell.springs, rayleigh.rayleigh_speed
@@ -242,7 +243,7 @@ def test_path_coefficients_of_a_step():
     exact coefficients are i/(2 pi k) (k != 0) and 1/2.  Integration of the piecewise
     quadratic interpolant is exact for it; the 60-sample DFT aliases (its k = 29
     coefficient is off by more than 50 %)."""
-    from pviaduct_lite.sampling import path_coefficients
+    from pviaduct_lite.periodic.sampling import path_coefficients
 
     T = P.L / P.v
     t = np.linspace(0.0, T, 61)
@@ -260,7 +261,7 @@ def test_integral_path_on_decoupled_spans_matches_the_classical_moving_mass(
     the weight family of the moving mass as well as the paper's DFT does: within the
     same 3e-3 of the classical single span from rest (measured 1.5e-3 against 1.2e-3;
     with rigid contact the force series carries the kinks' impulses either way)."""
-    from pviaduct_lite.material import kelvin_voigt
+    from pviaduct_lite.model.material import kelvin_voigt
     from pviaduct_lite.references import modal_vehicles
 
     q, _, span = weight_on_decoupled_spans
@@ -276,8 +277,8 @@ def test_integral_path_on_decoupled_spans_matches_the_classical_moving_mass(
 def test_samples_path_ignores_an_end_sample():
     """Contact responses computed with the span's end sample give the paper's DFT result
     unchanged when the path is taken from the 60 samples (the end is not a 61st sample)."""
-    from pviaduct_lite.frequency_integral import contact_response
-    from pviaduct_lite.sampling import harmonics_for
+    from pviaduct_lite.periodic.frequency_integral import contact_response
+    from pviaduct_lite.periodic.sampling import harmonics_for
 
     q = P.replace(k_c=3e8)
     r0 = vehicle_response(q, "in")

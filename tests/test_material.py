@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from pviaduct_lite import material
-from pviaduct_lite.parameters import Parameters
+from pviaduct_lite.model import material
+from pviaduct_lite.model.parameters import Parameters
 
 EPS = np.finfo(float).eps
 P = Parameters.paper()

@@ -5,13 +5,13 @@ import pytest
 from numpy.testing import assert_allclose
 
 from pviaduct_lite import Parameters, ParameterError
-from pviaduct_lite.cell import build_cell
+from pviaduct_lite.periodic.cell import build_cell
 from pviaduct_lite.references.limits import decoupled_spans, support_ratio
-from pviaduct_lite.material import kelvin_voigt
-from pviaduct_lite.receptance import MovingLoadCell, load_moments, load_moments_harmonics
-from pviaduct_lite.sections import beam_section
-from pviaduct_lite.frequency_integral import contact_response, response_at
-from pviaduct_lite.sampling import sampling
+from pviaduct_lite.model.material import kelvin_voigt
+from pviaduct_lite.periodic.receptance import MovingLoadCell, load_moments, load_moments_harmonics
+from pviaduct_lite.model.sections import beam_section
+from pviaduct_lite.periodic.frequency_integral import contact_response, response_at
+from pviaduct_lite.periodic.sampling import sampling
 
 P = Parameters.paper()
 

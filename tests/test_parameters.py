@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from numpy.testing import assert_allclose
 
-from pviaduct_lite.parameters import ParameterError, Parameters
+from pviaduct_lite.model.parameters import ParameterError, Parameters
 
 JSON = Path(__file__).resolve().parents[1] / "data" / "paper.json"
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from pviaduct_lite import rayleigh as R
-from pviaduct_lite.parameters import Parameters
+from pviaduct_lite.periodic import rayleigh as R
+from pviaduct_lite.model.parameters import Parameters
 
 P = Parameters.paper()
 NUS = [0.0, 0.1, 0.25, 1 / 3, 0.4, 0.49]

@@ -14,7 +14,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from _references_common import L, EI, MU, C_KV, V, BEAM, T, F1, W1, V_CR, rel, w_static_mid
-from pviaduct_lite import members
+from pviaduct_lite.model import members
 from pviaduct_lite.references import moving_force as mf
 
 

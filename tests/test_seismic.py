@@ -8,12 +8,12 @@ import scipy.linalg as sla
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq, minimize_scalar
 
-from pviaduct_lite import bands, floquet, seismic
-from pviaduct_lite.cell import build_cell
-from pviaduct_lite.material import cole_cole_modulus
-from pviaduct_lite.parameters import Parameters
-from pviaduct_lite.planes import DOF_NAMES
-from pviaduct_lite.rayleigh import rayleigh_wave, seismic_trace
+from pviaduct_lite.periodic import bands, floquet, seismic
+from pviaduct_lite.periodic.cell import build_cell
+from pviaduct_lite.model.material import cole_cole_modulus
+from pviaduct_lite.model.parameters import Parameters
+from pviaduct_lite.model.planes import DOF_NAMES
+from pviaduct_lite.periodic.rayleigh import rayleigh_wave, seismic_trace
 from pviaduct_lite.references import brute_force
 
 EPS = np.finfo(float).eps

@@ -1,4 +1,4 @@
-"""The sweep engine (pviaduct_lite.sweep): a complete labelled grid, a cache that serves
+"""The sweep engine (pviaduct_lite.studies.sweep): a complete labelled grid, a cache that serves
 unchanged points and nothing stale, resumption after a kill, failed points reported,
 bit-for-bit agreement with the serial point function, clear errors on bad grids, and
 the command line against a separately started scheduler.
@@ -24,10 +24,10 @@ distributed = pytest.importorskip("distributed")
 xr = pytest.importorskip("xarray")
 cloudpickle = pytest.importorskip("cloudpickle")
 
-from pviaduct_lite import sweep  # noqa: E402
-from pviaduct_lite.claims import Numerics, claim_point, quantity_names  # noqa: E402
-from pviaduct_lite.parameters import ParameterError, Parameters  # noqa: E402
-from pviaduct_lite.provenance import numerics_hash  # noqa: E402
+from pviaduct_lite.studies import sweep  # noqa: E402
+from pviaduct_lite.studies.claims import Numerics, claim_point, quantity_names  # noqa: E402
+from pviaduct_lite.model.parameters import ParameterError, Parameters  # noqa: E402
+from pviaduct_lite.files.provenance import numerics_hash  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = dict(n_beam=12, n_pier=4, n_freq=601, n_harmonics=3, k_c=3e8)
@@ -237,10 +237,10 @@ def test_missing_quantity_is_a_failure_not_a_nan(client, tmp_path):
 # ---------------------------------------------------------------- bit for bit
 SERIAL = """
 import json, sys
-from pviaduct_lite.claims import (Numerics, claim_point, claim_quantities,
+from pviaduct_lite.studies.claims import (Numerics, claim_point, claim_quantities,
                                   harmonic_check)
-from pviaduct_lite.example import run_example
-from pviaduct_lite.parameters import Parameters
+from pviaduct_lite.studies.example import run_example
+from pviaduct_lite.model.parameters import Parameters
 base, points = json.loads(sys.argv[1])
 out = []
 for c in points:
@@ -303,7 +303,7 @@ def test_bad_grid_names_the_parameter(items, name, words, tmp_path, capsys):
     assert name in str(err.value) and words in str(err.value)
     # the command line (in this process: the subprocess is test_bad_point_and_workers...):
     # exit code 2, the message on stderr, before any work
-    from pviaduct_lite.cli import main
+    from pviaduct_lite.interfaces.cli import main
     out = tmp_path / "out"
     args = [a for it in items for a in ("--grid", it)]
     rc = main(["sweep", *args, "--out", str(out), "--workers", "1", "--no-progress",

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from pviaduct_lite import ParameterError, Parameters
-from pviaduct_lite.planes import TRANSVERSE
-from pviaduct_lite.seismic import seismic_response
-from pviaduct_lite.material import cole_cole_modulus
+from pviaduct_lite.model.planes import TRANSVERSE
+from pviaduct_lite.periodic.seismic import seismic_response
+from pviaduct_lite.model.material import cole_cole_modulus
 from pviaduct_lite.references.limits import decoupled_spans, support_ratio
 from pviaduct_lite.references.moving_force import moving_force
 from pviaduct_lite.time_domain import (CHECK_DEFAULTS, Column,
@@ -215,7 +215,7 @@ def test_seismic_steady_state_is_the_same_finite_viaduct_in_the_frequency_domain
 
 
 def seismic_k(p):
-    from pviaduct_lite.rayleigh import seismic_trace
+    from pviaduct_lite.periodic.rayleigh import seismic_trace
     return seismic_trace(p).k
 
 

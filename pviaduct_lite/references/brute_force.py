@@ -1,11 +1,11 @@
 """Brute-force models of many spans assembled without the Floquet transform.
 
-Independent checks of :mod:`pviaduct_lite.cell` and :mod:`pviaduct_lite.floquet`
+Independent checks of :mod:`pviaduct_lite.periodic.cell` and :mod:`pviaduct_lite.periodic.floquet`
 (chapters 3 and 4):
 these functions number every node of every span globally and add each spring
 of Table 2 between its own two nodes, so the Floquet reduction (ghost node,
 phase e^{ikL}) is not used anywhere.  Only the element blocks of the members
-(:func:`~pviaduct_lite.cell.member_blocks`) and the spring table are shared.
+(:func:`~pviaduct_lite.periodic.cell.member_blocks`) and the spring table are shared.
 
 * :func:`ring_eigenfrequencies`: N spans closed into a ring (B_{N-1} tied to
   A_0 and P_0), real modulus.  Its eigenfrequencies are the Floquet bands at
@@ -24,12 +24,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from ..cell import member_blocks, springs
-from ..eigen import lowest_frequencies
-from ..material import Modulus, cole_cole_modulus
-from ..parameters import Parameters
-from ..planes import check_plane, get_plane
-from ..rayleigh import SeismicTrace, seismic_trace
+from ..periodic.cell import member_blocks, springs
+from ..model.eigen import lowest_frequencies
+from ..model.material import Modulus, cole_cole_modulus
+from ..model.parameters import Parameters
+from ..model.planes import check_plane, get_plane
+from ..periodic.rayleigh import SeismicTrace, seismic_trace
 
 
 class _Chain:

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import math
 
-from ..parameters import Parameters
-from ..planes import get_plane
+from ..model.parameters import Parameters
+from ..model.planes import get_plane
 
 
 def decoupled_spans(p: Parameters, bearing: float = 1e13, pier_radius: float = 10.0) -> Parameters:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .parameters import Parameters
+from ..model.parameters import Parameters
 
 
 @dataclass(frozen=True)

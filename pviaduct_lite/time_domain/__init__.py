@@ -57,11 +57,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from . import elements
-from .parameters import ParameterError, Parameters
-from .planes import get_plane
-from .rayleigh import SeismicTrace, seismic_trace
-from .references.brute_force import SpanChain, assemble_spans
+from ..model import elements
+from ..model.parameters import ParameterError, Parameters
+from ..model.planes import get_plane
+from ..periodic.rayleigh import SeismicTrace, seismic_trace
+from ..references.brute_force import SpanChain, assemble_spans
 
 #: the smallest number of time steps per period of the contact oscillation
 STEPS_PER_CONTACT_PERIOD = 20
@@ -315,7 +315,7 @@ def harmonic_response(vd: FiniteViaduct, trace: SeismicTrace | None = None) -> N
     infinite viaduct by what the ends do.  Complex amplitudes of every dof (m, rad)
     for e^{i omega t}.
     """
-    from .material import cole_cole_modulus
+    from ..model.material import cole_cole_modulus
 
     p = vd.p
     trace = seismic_trace(p) if trace is None else trace
@@ -755,7 +755,7 @@ class Comparison:
     def as_dict(self) -> dict:
         """JSON-friendly: the agreement rows (the first span's transient, which has no
         span before it, as None), the last span's samples as [re, im]."""
-        from .jsonio import complex_pairs
+        from ..files.jsonio import complex_pairs
 
         last = {m: {q: {"time_domain": complex_pairs(self.td[m][q][-1]),
                         "periodic": complex_pairs(self.periodic[m][q][-1])}
@@ -792,8 +792,8 @@ def check_window(n_spans: int, absorbing_spans: int, spans: list[int] | None) ->
 def periodic_counterpart(r: TimeDomainResult, plane: str, **options):
     """The periodic method for the same crossing: the vehicle at xi0 = -v t_enter, so that
     it passes the pier of x = 0 when the time domain's vehicle enters span 0
-    (:func:`~pviaduct_lite.coupling.vehicle_response` with ``options``)."""
-    from .coupling import vehicle_response
+    (:func:`~pviaduct_lite.periodic.coupling.vehicle_response` with ``options``)."""
+    from ..periodic.coupling import vehicle_response
 
     p = r.viaduct.p
     models = vehicle_models(r.columns)
@@ -830,15 +830,15 @@ def periodic_counterparts(r: TimeDomainResult, plane: str, variants: dict[str, d
 
     ``variants`` maps a label to keyword changes: ``path`` ('integral', default, or
     'samples'), ``n_harmonics`` (N), ``k_c`` (N/m); each is
-    :func:`~pviaduct_lite.coupling.vehicle_response` with the window ``eps`` (1/s) for
+    :func:`~pviaduct_lite.periodic.coupling.vehicle_response` with the window ``eps`` (1/s) for
     the crossing of ``r`` (the vehicle at xi0 = -v t_enter).  Returns label ->
     PlaneResult.
     """
-    from .cell import build_cell
-    from .coupling import vehicle_response
-    from .frequency_integral import contact_response
-    from .receptance import MovingLoadCell
-    from .sampling import harmonics_for, sampling
+    from ..periodic.cell import build_cell
+    from ..periodic.coupling import vehicle_response
+    from ..periodic.frequency_integral import contact_response
+    from ..periodic.receptance import MovingLoadCell
+    from ..periodic.sampling import harmonics_for, sampling
 
     allowed = {"path", "n_harmonics", "k_c"}
     for label, v in variants.items():
@@ -888,7 +888,7 @@ def compare_with_periodic(p: Parameters, plane: str, n_spans: int = 15,
     steps_per_sample, t_enter, t_ramp, absorbing_spans, absorbing_rate
         Time-domain settings (:func:`simulate`).
     periodic : dict, optional
-        Keyword arguments of :func:`~pviaduct_lite.coupling.vehicle_response`
+        Keyword arguments of :func:`~pviaduct_lite.periodic.coupling.vehicle_response`
         (default the chapter-5 window eps = 0.05/s and the integrated path).
     models : tuple of {'mass', 'mss'}
     """

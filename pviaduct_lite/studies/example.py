@@ -15,12 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .cell import build_cell
-from .coupling import PlaneResult, vehicle_response
-from .jsonio import complex_pair, complex_pairs
-from .parameters import Parameters
-from .planes import DOF_NAMES, PLANES
-from .rayleigh import SeismicTrace, seismic_trace
+from ..periodic.cell import build_cell
+from ..periodic.coupling import PlaneResult, vehicle_response
+from ..files.jsonio import complex_pair, complex_pairs
+from ..model.parameters import Parameters
+from ..model.planes import DOF_NAMES, PLANES
+from ..periodic.rayleigh import SeismicTrace, seismic_trace
 
 
 @dataclass

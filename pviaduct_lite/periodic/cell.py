@@ -6,7 +6,7 @@ pier nodes m = 0..n_pier at height z = m L_d / n_pier above the base (node 0 =
 base, node n_pier = P_n, the pier top, at the level of the beam axis).
 
 Each plane has three degrees of freedom per node; which member carries which
-is described once in :mod:`pviaduct_lite.planes` ("The model" page).
+is described once in :mod:`pviaduct_lite.model.planes` ("The model" page).
 
 Rotations are physical (right-hand rule about the global axes), so the springs
 that tie a beam rotation to a pier rotation act on the same quantity.
@@ -32,10 +32,10 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from .material import Modulus, cole_cole_modulus
-from .parameters import Parameters
-from .planes import DOF_NAMES, Member, Plane, check_plane, get_plane
-from .sections import Section
+from ..model.material import Modulus, cole_cole_modulus
+from ..model.parameters import Parameters
+from ..model.planes import DOF_NAMES, Member, Plane, check_plane, get_plane
+from ..model.sections import Section
 
 def springs(p: Parameters, plane: str) -> dict[str, dict[str, float]]:
     """Spring stiffnesses of Table 2 per tie and dof (the spring table of "The model").
@@ -76,7 +76,7 @@ class Cell:
     # ---------------------------------------------------------- numbering
     @property
     def spec(self) -> Plane:
-        """The plane's dofs and members (:mod:`pviaduct_lite.planes`)."""
+        """The plane's dofs and members (:mod:`pviaduct_lite.model.planes`)."""
         return get_plane(self.plane)
 
     @property
@@ -156,7 +156,7 @@ def build_cell(p: Parameters, plane: str, modulus: Modulus | None = None,
         In-plane (x-z) or out-of-plane problem.
     modulus : callable, optional
         Complex Young's modulus E(omega) in Pa; default the Cole-Cole modulus of
-        ``p``.  G = E / (2 (1 + nu)) (:func:`~pviaduct_lite.material.shear_modulus`).
+        ``p``.  G = E / (2 (1 + nu)) (:func:`~pviaduct_lite.model.material.shear_modulus`).
     E_ref : float, optional
         Reference modulus of ``K_el`` (default ``p.E_inf``).
     """

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .parameters import ParameterError, Parameters
+from ..model.parameters import ParameterError, Parameters
 
 
 @dataclass(frozen=True)

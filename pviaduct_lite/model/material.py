@@ -78,7 +78,7 @@ def kelvin_voigt(E: float, c: float) -> Modulus:
 
 
 def cole_cole_modulus(p) -> Modulus:
-    """The Cole-Cole modulus of a :class:`~pviaduct_lite.parameters.Parameters`."""
+    """The Cole-Cole modulus of a :class:`~pviaduct_lite.model.parameters.Parameters`."""
     def modulus(omega: ArrayLike) -> NDArray[np.complex128]:
         return cole_cole(omega, p.E_inf, p.beta, p.alpha, p.eta)
     return modulus

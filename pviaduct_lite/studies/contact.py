@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .parameters import Parameters
+from ..model.parameters import Parameters
 
 
 @dataclass
@@ -90,10 +90,10 @@ def linear_contact_loss(p: Parameters, models: tuple[str, ...] = ("mass", "mss")
                         **options) -> dict[str, ContactLoss]:
     """The periodic method's in-plane contact force with the weight for each of
     ``models``, from one set of unit-load responses (``options`` of
-    :func:`~pviaduct_lite.coupling.vehicle_response`).  The weight family depends on
+    :func:`~pviaduct_lite.periodic.coupling.vehicle_response`).  The weight family depends on
     neither the wave nor its amplitude: ``weight`` (a previous result for the same
     viaduct, vehicle and speed) reuses it.  Returns model -> ContactLoss."""
-    from .coupling import vehicle_response
+    from ..periodic.coupling import vehicle_response
 
     r = vehicle_response(p.replace(include_weight=weight is None), "in",
                          models=tuple(models), **options)

@@ -12,7 +12,7 @@ except the wave azimuth ``theta_s`` which is in degrees.
 >>> Parameters.paper().replace(beta=1.5)
 Traceback (most recent call last):
 ...
-pviaduct_lite.parameters.ParameterError: beta = 1.5 is outside the allowed range 0 < beta <= 1 (Cole-Cole ratio E_0/E_inf)
+pviaduct_lite.model.parameters.ParameterError: beta = 1.5 is outside the allowed range 0 < beta <= 1 (Cole-Cole ratio E_0/E_inf)
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any, Iterable, Mapping
 
-from .paths import data_file
+from ..files.paths import data_file
 
 
 class ParameterError(ValueError):

@@ -3,7 +3,7 @@
 :func:`vehicle_response` computes, for one plane, the seismic contact motion,
 the unit-load contact responses chi_j (shared by all vehicle models), their
 Fourier coefficients along the path (s_k and c[j, k] of eq. 7), solves the
-interaction of each vehicle model (:mod:`pviaduct_lite.interaction`) and
+interaction of each vehicle model (:mod:`pviaduct_lite.periodic.interaction`) and
 returns the force f(tau) on the viaduct and the total beam displacement under
 the vehicle at the contact samples (x = xi(tau) over the cell's span).  The cell
 and the seismic trace are built once per plane and shared.  SI units: N, m, s.
@@ -19,9 +19,9 @@ from numpy.typing import NDArray
 from .cell import Cell, build_cell
 from .frequency_integral import ContactResponse, contact_response, contact_responses
 from .interaction import Interaction, solve_interaction
-from .material import Modulus
-from .parameters import Parameters
-from .planes import check_plane
+from ..model.material import Modulus
+from ..model.parameters import Parameters
+from ..model.planes import check_plane
 from .rayleigh import SeismicTrace, seismic_trace
 from .receptance import MovingLoadCell
 from .sampling import (fourier_samples, harmonics_for, path_coefficients, path_frequencies,
@@ -120,7 +120,7 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         How the path's Fourier coefficients s_k, c[j, k] are taken: 'samples' is the
         paper's DFT of the 60 contact samples; 'integral' integrates the interpolated
         path over the span, the sample just before the joint included
-        (:func:`~pviaduct_lite.sampling.path_coefficients`), so that the step the path
+        (:func:`~pviaduct_lite.periodic.sampling.path_coefficients`), so that the step the path
         makes at every joint does not alias; the force is then k_c (z - w) from the
         smooth motion z of the body in contact (a series) and the exact displacement
         w under it, instead of the force's own series (which overshoots at the step).

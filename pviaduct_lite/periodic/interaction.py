@@ -9,8 +9,8 @@ in-plane, +y out-of-plane), the contact displacement is
     w_k = s_k + sum_j c[j, k] f_j        (eq. 7, 11)
 
 with s_k the seismic contact displacement and c[j, k] the k-th coefficient of
-the contact response to the unit load component j (:mod:`pviaduct_lite.frequency_integral`;
-the assembly of eqs. 7-11 is :mod:`pviaduct_lite.coupling`).
+the contact response to the unit load component j (:mod:`pviaduct_lite.periodic.frequency_integral`;
+the assembly of eqs. 7-11 is :mod:`pviaduct_lite.periodic.coupling`).
 A linearised contact spring k_c (default rigid) adds z_k = w_k + f_k / k_c for
 the body in contact.  Newton's law, accelerations being total time
 derivatives along the path (d^2/dt^2 -> -omega_k^2)::
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .parameters import Parameters
+from ..model.parameters import Parameters
 
 
 class InteractionError(np.linalg.LinAlgError):

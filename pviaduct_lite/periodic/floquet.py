@@ -2,7 +2,7 @@
 
 Two solvers give the same answer (to round-off; tested):
 
-* :func:`solve_sparse` forms D(omega, k) of :mod:`pviaduct_lite.cell` and calls
+* :func:`solve_sparse` forms D(omega, k) of :mod:`pviaduct_lite.periodic.cell` and calls
   a sparse LU (SuperLU).  Straightforward; the reference.
 * :class:`FloquetSolver` uses the structure: D(omega, k) = s K_el + K_0
   + e^{ikL} C + e^{-ikL} C^T - omega^2 M is a fixed linear combination of five

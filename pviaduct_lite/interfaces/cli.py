@@ -10,8 +10,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .jsonio import complex_pair, complex_pairs, write_json
-from .parameters import ParameterError, Parameters
+from ..files.jsonio import complex_pair, complex_pairs, write_json
+from ..model.parameters import ParameterError, Parameters
 
 
 def _params(args: argparse.Namespace) -> Parameters:
@@ -19,8 +19,8 @@ def _params(args: argparse.Namespace) -> Parameters:
 
 
 def cmd_bands(args: argparse.Namespace) -> dict:
-    from .bands import band_structure
-    from .cell import build_cell
+    from ..periodic.bands import band_structure
+    from ..periodic.cell import build_cell
 
     p = _params(args)
     E = p.E_inf if args.E is None else args.E
@@ -35,9 +35,9 @@ def cmd_bands(args: argparse.Namespace) -> dict:
 
 
 def cmd_seismic(args: argparse.Namespace) -> dict:
-    from .planes import PLANES
-    from .rayleigh import seismic_trace
-    from .seismic import seismic_response
+    from ..model.planes import PLANES
+    from ..periodic.rayleigh import seismic_trace
+    from ..periodic.seismic import seismic_response
 
     p = _params(args)
     trace = seismic_trace(p)
@@ -57,7 +57,7 @@ def cmd_seismic(args: argparse.Namespace) -> dict:
 
 
 def cmd_example(args: argparse.Namespace) -> dict:
-    from .example import run_example, to_json
+    from ..studies.example import run_example, to_json
 
     p = _params(args)
     if args.eps < 0:
@@ -66,7 +66,7 @@ def cmd_example(args: argparse.Namespace) -> dict:
 
 
 def cmd_timedomain(args: argparse.Namespace) -> dict:
-    from .time_domain import CHECK_DEFAULTS, compare_with_periodic
+    from ..time_domain import CHECK_DEFAULTS, compare_with_periodic
 
     p = Parameters.paper().replace(**CHECK_DEFAULTS).with_strings(args.param or [])
     if args.spans < 5:
@@ -90,8 +90,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     """The claim map's sweep (chapter 9): writes OUT/grid.nc and OUT/sweep.json."""
     from pathlib import Path
 
-    from .claims import setting
-    from .sweep import parse_grid, run_sweep
+    from ..studies.claims import setting
+    from ..studies.sweep import parse_grid, run_sweep
 
     grid = parse_grid(args.grid or [])
     base, numerics = setting(args.setting)

@@ -1,6 +1,6 @@
 """The paper's findings at one point of the parameter space: the claim map's quantities (chapter 9).
 
-A point is a complete :class:`~pviaduct_lite.parameters.Parameters` plus the solver
+A point is a complete :class:`~pviaduct_lite.model.parameters.Parameters` plus the solver
 settings that are not parameters (:class:`Numerics`: the window eps of the frequency
 integral, the path rule, the lower N of the convergence check).  :func:`claim_point`
 runs the paper's example there (both vehicles, both planes, eqs. 3-11, with the weight
@@ -20,10 +20,10 @@ and the deck acceleration) and returns plain floats:
   across a joint under the wave (m, rad), and in-plane, with the weight, the wheel
   unloading ratio Delta Q / Q, the amplitude Gamma_a* at which the linear
   contact would pull and the amplitude at which Delta Q / Q reaches EN 14363's 0.6
-  (:mod:`pviaduct_lite.contact`).
+  (:mod:`pviaduct_lite.studies.contact`).
 
 All amplitudes are moduli of the complex seismic family: over a crossing of many spans
-its phase takes every value (:mod:`pviaduct_lite.contact`), so the modulus is the
+its phase takes every value (:mod:`pviaduct_lite.studies.contact`), so the modulus is the
 largest value the crossing reaches.  A ratio is NaN where the wave does not excite
 the plane (out-of-plane at theta_s = 0, where the MSS force is exactly zero).  SI units.
 """
@@ -37,11 +37,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .contact import ContactLoss, static_wheel_load
-from .coupling import PlaneResult, vehicle_response
+from ..periodic.coupling import PlaneResult, vehicle_response
 from .example import Example, run_example
-from .parameters import ParameterError, Parameters
-from .planes import DOF_NAMES, PLANES, TRANSVERSE
-from .sampling import harmonics_for, sampling
+from ..model.parameters import ParameterError, Parameters
+from ..model.planes import DOF_NAMES, PLANES, TRANSVERSE
+from ..periodic.sampling import harmonics_for, sampling
 
 
 @dataclass(frozen=True)
@@ -190,7 +190,7 @@ def comparisons(r: PlaneResult) -> dict[str, float]:
 
 def dominant_frequency(it) -> float:
     """|omega_k| / 2 pi (Hz) of the harmonic k with the largest force coefficient
-    |f_k| of an :class:`~pviaduct_lite.interaction.Interaction` (NaN if all vanish)."""
+    |f_k| of an :class:`~pviaduct_lite.periodic.interaction.Interaction` (NaN if all vanish)."""
     a = np.abs(it.f_hat)
     if not a.max() > 0:
         return math.nan
@@ -298,7 +298,7 @@ def vehicle_frequencies(p: Parameters) -> VehicleFrequencies:
 def felt_frequencies(p: Parameters, k: NDArray) -> NDArray:
     """(psi' + Omega_k) / (2 pi): the frequencies of the harmonics k as the vehicle feels
     them (Hz), psi' = omega_s - k_s v, Omega_k = 2 pi k v / L (eqs. 7-11)."""
-    from .rayleigh import seismic_trace
+    from ..periodic.rayleigh import seismic_trace
 
     psi = seismic_trace(p).psi_dot
     return (psi + 2 * np.pi * np.asarray(k) * p.v / p.L) / (2 * np.pi)
@@ -307,7 +307,7 @@ def felt_frequencies(p: Parameters, k: NDArray) -> NDArray:
 def zero_doppler_azimuth(p: Parameters) -> float:
     """The azimuth (degrees) at which the vehicle rides the wave, psi' = 0:
     v cos theta_s = c_R, so theta* = arccos(c_R / v); NaN if v < c_R (never)."""
-    from .rayleigh import rayleigh_wave
+    from ..periodic.rayleigh import rayleigh_wave
 
     c_R = rayleigh_wave(p).c_R
     return math.degrees(math.acos(c_R / p.v)) if p.v >= c_R else math.nan
@@ -317,9 +317,9 @@ def span_frequency(p: Parameters) -> float:
     """The first vertical bending frequency (Hz) of one span simply supported,
     f = (pi/L)^2 sqrt(E I / mu) / 2 pi (Blevins 1979), with E the real part of the
     Cole-Cole modulus at that frequency (a fixed point, from E_inf)."""
-    from .material import cole_cole_modulus
-    from .members import simply_supported_frequencies
-    from .sections import beam_section
+    from ..model.material import cole_cole_modulus
+    from ..model.members import simply_supported_frequencies
+    from ..model.sections import beam_section
 
     sec = beam_section(p.w_b, p.h_b)
     E = cole_cole_modulus(p)

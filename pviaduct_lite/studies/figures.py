@@ -17,7 +17,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from .planes import PLANE_LABELS
+from ..model.planes import PLANE_LABELS
 
 #: one curve of a panel figure: (label, complex values, matplotlib keyword arguments)
 Curve = tuple[str, NDArray, dict[str, Any]]
@@ -61,7 +61,7 @@ def example_panels(ex, what: str, unit: str, scale: float, title: str | None = N
     """Figure 2 (``what = 'force'``) or 3 (``'displacement'``) of a run of the example.
 
     Both vehicles per plane; the displacement panels add the seismic part alone.
-    ``ex`` is an :class:`~pviaduct_lite.example.Example`.
+    ``ex`` is an :class:`~pviaduct_lite.studies.example.Example`.
     """
     if what not in ("force", "displacement"):
         raise ValueError(f"what = {what!r}; use 'force' or 'displacement'")

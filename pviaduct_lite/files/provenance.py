@@ -2,12 +2,12 @@
 
 One hash guards every cache of the project: the book's execution cache (the
 Makefile clears it when the hash changes) and the sweep engine's point cache
-(:mod:`pviaduct_lite.sweep`).  It covers the package's Python sources, the Sphinx
+(:mod:`pviaduct_lite.studies.sweep`).  It covers the package's Python sources, the Sphinx
 extension of the book, the data folder and ``pyproject.toml`` (the pinned
 dependency versions), read in the order of their sorted relative paths.
 
 Run as a script (standard library only, so the Makefile can call it before the
-virtual environment exists): ``python3 pviaduct_lite/provenance.py`` prints the hash.
+virtual environment exists): ``python3 pviaduct_lite/files/provenance.py`` prints the hash.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def numerics_files(root: Path = ROOT) -> list[Path]:

@@ -1,7 +1,7 @@
 """Steady-state response of the infinite viaduct to the harmonic Rayleigh wave (eqs. 1-2).
 
 The base of pier n moves as u_g e^{i(omega_s t - k_s n L)} (the trace of the
-Rayleigh wave, :class:`~pviaduct_lite.rayleigh.SeismicTrace`), so the
+Rayleigh wave, :class:`~pviaduct_lite.periodic.rayleigh.SeismicTrace`), so the
 response is Floquet-periodic with k = k_s: Phi^(n) = Phi e^{-i k_s n L} (eq. 2),
 and one cell solve D(omega_s, k_s) u = -D_fg u_g gives it everywhere.
 Displacements in m, rotations in rad, forces in N, moments in N m.
@@ -14,12 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import elements
+from ..model import elements
 from .cell import Cell, build_cell
 from .floquet import FloquetSolver
-from .material import Modulus, shear_modulus
-from .parameters import Parameters
-from .planes import check_plane
+from ..model.material import Modulus, shear_modulus
+from ..model.parameters import Parameters
+from ..model.planes import check_plane
 from .rayleigh import SeismicTrace, seismic_trace
 
 
@@ -127,7 +127,7 @@ def seismic_response(p: Parameters, plane: str, trace: SeismicTrace | None = Non
         Inputs; the wave is given by f_s, theta_s, Gamma_a and the soil data.
     plane : {'in', 'out'}
     trace : SeismicTrace, optional
-        The wave along the viaduct (default :func:`~pviaduct_lite.rayleigh.seismic_trace`
+        The wave along the viaduct (default :func:`~pviaduct_lite.periodic.rayleigh.seismic_trace`
         of ``p``); its omega and k_s = (omega/c_R) cos theta_s are the Floquet pair.
     modulus : callable, optional
         Complex Young's modulus E(omega) (default Cole-Cole); ignored if a cell

@@ -1,4 +1,4 @@
-"""Benchmark: ``python -m pviaduct_lite.bench [--repeat N] [--skip-example] [--skip-time-domain]
+"""Benchmark: ``python -m pviaduct_lite.interfaces.bench [--repeat N] [--skip-example] [--skip-time-domain]
 [--skip-sweep]``.
 
 Measures, on this machine:
@@ -15,7 +15,7 @@ Measures, on this machine:
 4. the time-domain check (:mod:`pviaduct_lite.time_domain`, 25 spans, both vehicles,
    cosine and sine runs) against the periodic method for the same result, each in a
    fresh process: wall time, peak memory, ratio.
-5. the sweep engine (:mod:`pviaduct_lite.sweep`) at the converged setting: one point
+5. the sweep engine (:mod:`pviaduct_lite.studies.sweep`) at the converged setting: one point
    in a fresh process, points per second with 1 and 2 LocalCluster workers, the
    cluster start, the cache-hit cost of a rerun and each worker's peak memory
    (``bench_output/bench_sweep.png``).
@@ -33,12 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .cell import build_cell
-from .floquet import FloquetSolver, solve_sparse
-from .parameters import Parameters
-from .paths import output_dir
-from .planes import PLANES
-from .rayleigh import seismic_trace
+from ..periodic.cell import build_cell
+from ..periodic.floquet import FloquetSolver, solve_sparse
+from ..model.parameters import Parameters
+from ..files.paths import output_dir
+from ..model.planes import PLANES
+from ..periodic.rayleigh import seismic_trace
 
 
 def _median_time(fn, repeat: int) -> float:
@@ -85,7 +85,7 @@ def run_example_child() -> None:
     """Run the paper-size example and print wall time and peak RSS (child process)."""
     import resource
 
-    from .example import run_example
+    from ..studies.example import run_example
 
     t0 = time.perf_counter()
     run_example(Parameters.paper())
@@ -102,7 +102,7 @@ def example_cost() -> dict:
 
     t0 = time.perf_counter()
     out = subprocess.run([sys.executable, "-c",
-                          "from pviaduct_lite.bench import run_example_child; run_example_child()"],
+                          "from pviaduct_lite.interfaces.bench import run_example_child; run_example_child()"],
                          capture_output=True, text=True, check=True)
     res = json.loads(out.stdout.strip().splitlines()[-1])
     res["process_seconds"] = time.perf_counter() - t0
@@ -116,8 +116,8 @@ def run_time_domain_child(what: str, n_spans: int) -> None:
     integrated path)."""
     import resource
 
-    from .coupling import vehicle_response
-    from .time_domain import CHECK_DEFAULTS, coupled_columns, simulate
+    from ..periodic.coupling import vehicle_response
+    from ..time_domain import CHECK_DEFAULTS, coupled_columns, simulate
 
     p = Parameters.paper().replace(**CHECK_DEFAULTS)
     t_enter = 2.0
@@ -144,7 +144,7 @@ def time_domain_cost(n_spans: int = 13) -> dict:
     out: dict = {"n_spans": n_spans}
     for what in ("time", "periodic"):
         r = subprocess.run([sys.executable, "-c",
-                            "from pviaduct_lite.bench import run_time_domain_child; "
+                            "from pviaduct_lite.interfaces.bench import run_time_domain_child; "
                             f"run_time_domain_child({what!r}, {n_spans})"],
                            capture_output=True, text=True, check=True)
         out[what] = json.loads(r.stdout.strip().splitlines()[-1])
@@ -163,8 +163,8 @@ def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
     blocks; a block of 41 would time its fixed overhead), and both are compared
     on the ``n_freq_reduced`` common frequencies.
     """
-    from .receptance import MovingLoadCell
-    from .sampling import harmonics_for, sampling
+    from ..periodic.receptance import MovingLoadCell
+    from ..periodic.sampling import harmonics_for, sampling
 
     p = Parameters.paper()
     grid = sampling(p)
@@ -204,7 +204,7 @@ def run_point_child() -> None:
     paper-size model): wall time and peak RSS (child process, BLAS threads pinned)."""
     import resource
 
-    from .claims import claim_point, setting
+    from ..studies.claims import claim_point, setting
 
     p, numerics = setting("converged")
     t0 = time.perf_counter()
@@ -222,7 +222,7 @@ def _peak_rss_bytes() -> int:
 
 
 def sweep_cost(n_points: int = 8, repeat: int = 3, workers: tuple[int, ...] = (1, 2)) -> dict:
-    """The sweep engine (:mod:`pviaduct_lite.sweep`) at the converged setting, paper size.
+    """The sweep engine (:mod:`pviaduct_lite.studies.sweep`) at the converged setting, paper size.
 
     (a) one ``claim_point`` in a fresh process with the BLAS threads pinned to 1 (median
     of ``repeat``); (b) points per second of ``run_sweep`` on ``n_points`` points
@@ -237,14 +237,14 @@ def sweep_cost(n_points: int = 8, repeat: int = 3, workers: tuple[int, ...] = (1
 
     from distributed import Client
 
-    from .claims import setting
-    from .sweep import THREAD_VARIABLES, local_cluster, run_sweep
+    from ..studies.claims import setting
+    from ..studies.sweep import THREAD_VARIABLES, local_cluster, run_sweep
 
     env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
     runs = []
     for _ in range(repeat):
         r = subprocess.run([sys.executable, "-c",
-                            "from pviaduct_lite.bench import run_point_child; run_point_child()"],
+                            "from pviaduct_lite.interfaces.bench import run_point_child; run_point_child()"],
                            capture_output=True, text=True, check=True, env=env)
         runs.append(json.loads(r.stdout.strip().splitlines()[-1]))
     base, numerics = setting("converged")

@@ -10,15 +10,15 @@ transform is 2 pi e^{i k xi0} delta(omega - Omega_j - k v - psi'), so (eq. 3)
 The paper writes the components with the wave's phase at the vehicle, e^{i psi(t)},
 psi(t) = omega_s t - k_s xi(t) = psi' t - k_s xi0, hence its phase e^{i(k_j - k_s) xi0}.
 The two differ by the constant e^{-i k_s xi0}; here every series along the path
-(seismic displacement, unit responses, force; :mod:`pviaduct_lite.sampling`) is
+(seismic displacement, unit responses, force; :mod:`pviaduct_lite.periodic.sampling`) is
 written in the one basis e^{i psi' t} e^{i Omega_k t}, so the components must be
 too.  Mixing the two bases (as this module once did) is invisible at the paper's
 xi0 = 0 and wrong otherwise; the time-domain solver (:mod:`pviaduct_lite.time_domain`) found it, and a
 test now checks that starting the vehicle earlier is a pure shift of time.
 
 h being the response to the distributed load e^{i(omega t - k x)}
-(:mod:`pviaduct_lite.receptance`).  The integral is the paper's DFT on the grid
-of :func:`pviaduct_lite.sampling.sampling`: n_freq points omega_m = m d_omega,
+(:mod:`pviaduct_lite.periodic.receptance`).  The integral is the paper's DFT on the grid
+of :func:`pviaduct_lite.periodic.sampling.sampling`: n_freq points omega_m = m d_omega,
 |m| <= (n_freq - 1)/2, d_omega = 2 pi / (n_freq dt), dt = dt_elements (L / n_beam) / v;
 the time response is periodic with period 2 pi / d_omega (320 s on the paper's grid).
 
@@ -37,9 +37,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .cell import Cell, build_cell
-from .material import Modulus
-from .parameters import Parameters
-from .planes import check_plane
+from ..model.material import Modulus
+from ..model.parameters import Parameters
+from ..model.planes import check_plane
 from .receptance import MovingLoadCell
 from .sampling import sampling
 

@@ -1,7 +1,7 @@
 """Band structure of the periodic viaduct (free waves, fixed pier bases).
 
 For a real modulus E the Floquet-reduced stiffness K(k) of
-:mod:`pviaduct_lite.cell` is Hermitian and M real symmetric, so the free
+:mod:`pviaduct_lite.periodic.cell` is Hermitian and M real symmetric, so the free
 waves e^{i(omega t - kx)} of the infinite viaduct satisfy
 
     K(k) phi = omega^2 M phi,   kL in [0, pi]  (first Brillouin zone; K(-k) = conj K(k)).
@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 import scipy.linalg as sla
 
 from .cell import Cell
-from .eigen import lowest_frequencies
+from ..model.eigen import lowest_frequencies
 
 
 @dataclass(frozen=True)
@@ -113,7 +113,7 @@ def band_character(cell: Cell, k: float, n_bands: int, E: float | None = None
 
     Used to *name* bands (e.g. "beam vertical bending"): the eigenvectors of the
     dense Floquet problem are accurate enough for energy shares even where their
-    eigenvalues are not (see :func:`~pviaduct_lite.eigen.lowest_frequencies`).
+    eigenvalues are not (see :func:`~pviaduct_lite.model.eigen.lowest_frequencies`).
     """
     fr = cell.free
     K = cell.stiffness(k, E)[fr][:, fr].toarray()

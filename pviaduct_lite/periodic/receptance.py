@@ -3,7 +3,7 @@
 This is h(x, k, omega) of eq. 3 at the contact nodes, for many frequencies and
 many wavenumbers k_j = k_0 - 2 pi j / L at once (all j share e^{-ik_jL} =
 e^{-ik_0L}, hence one Floquet matrix).  It is an exact reorganisation of the
-FE solve of :mod:`pviaduct_lite.floquet` (tested against it):
+FE solve of :mod:`pviaduct_lite.periodic.floquet` (tested against it):
 
 1. *Particular solution.*  On the uniform beam mesh every interior node of the
    bending chain obeys Z21 u_{n-1} + (Z22 + Z11) u_n + Z12 u_{n+1} = b_n, and
@@ -15,7 +15,7 @@ FE solve of :mod:`pviaduct_lite.floquet` (tested against it):
    of the 9 boundary dofs (beam ends A, B and pier top P, where the springs and
    the Floquet phase act).  The correction w solves D w = r with r on those dofs
    only: w_b = S^{-1} r_b with S the exact condensation of the cell onto them
-   (uniform chains condensed by :mod:`pviaduct_lite.chains`), and inside the beam
+   (uniform chains condensed by :mod:`pviaduct_lite.periodic.chains`), and inside the beam
    w_c = T_c [w_A; w_B].
 3. *Output.*  u(x_c) = e^{-ik x_c} U + T_c w_b.
 
@@ -27,7 +27,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from . import chains, elements
+from . import chains
+from ..model import elements
 from .cell import Cell
 from .floquet import FloquetSolver
 

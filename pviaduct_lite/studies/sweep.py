@@ -1,15 +1,15 @@
 """Parameter sweeps on a Dask cluster, cached point by point, returned as a labelled grid.
 
 A sweep is the outer product of a few parameters' values (:func:`parse_grid`) around a
-base :class:`~pviaduct_lite.parameters.Parameters`.  Each point is a pure function of
-its complete parameters and the solver settings (:class:`~pviaduct_lite.claims.Numerics`):
-by default :func:`pviaduct_lite.claims.claim_point`.  :func:`run_sweep`
+base :class:`~pviaduct_lite.model.parameters.Parameters`.  Each point is a pure function of
+its complete parameters and the solver settings (:class:`~pviaduct_lite.studies.claims.Numerics`):
+by default :func:`pviaduct_lite.studies.claims.claim_point`.  :func:`run_sweep`
 
 * validates every point before any work (a bad name, an empty range or a value outside
-  a parameter's allowed range stops it with a :class:`~pviaduct_lite.parameters.ParameterError` naming it);
+  a parameter's allowed range stops it with a :class:`~pviaduct_lite.model.parameters.ParameterError` naming it);
 * looks each point up in the cache ``OUT/points/<key>.json``, the key being the SHA-256
   of the point's parameters, its numerics and the numerics hash of the code
-  (:mod:`pviaduct_lite.provenance`, the hash that guards the book's cache), so that a
+  (:mod:`pviaduct_lite.files.provenance`, the hash that guards the book's cache), so that a
   changed numerics never serves a stale point and an interrupted sweep resumes;
 * sends the missing points to Dask distributed: a ``LocalCluster`` of single-threaded
   worker processes (one per core, BLAS threads pinned to 1) or a running scheduler
@@ -21,7 +21,7 @@ by default :func:`pviaduct_lite.claims.claim_point`.  :func:`run_sweep`
   flagged in the variable ``failed``) in netCDF (``OUT/grid.nc``), which
   ``xarray.open_dataset`` reads back.
 
-SI units throughout (``theta_s`` in degrees), as in :mod:`pviaduct_lite.parameters`.
+SI units throughout (``theta_s`` in degrees), as in :mod:`pviaduct_lite.model.parameters`.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .claims import CONVERGED_NUMERICS, Numerics, check_point, claim_point, quantity_names
-from .parameters import META, ParameterError, Parameters
-from .provenance import numerics_hash
+from ..model.parameters import META, ParameterError, Parameters
+from ..files.provenance import numerics_hash
 
 #: the BLAS/OpenMP thread variables pinned to 1 in every worker process
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -247,9 +247,9 @@ def run_sweep(base: Parameters, grid: Mapping[str, Sequence[float]], out: str | 
         scheduler at ``scheduler`` (``tcp://HOST:PORT``), or a ``distributed.Client``.
         Nothing is started if every point is cached.
     point : callable (Parameters, Numerics) -> dict of floats
-        The function of a point (default :func:`pviaduct_lite.claims.claim_point`).
+        The function of a point (default :func:`pviaduct_lite.studies.claims.claim_point`).
     quantities : mapping name -> (unit, meaning), optional
-        The variables of the grid (default :func:`pviaduct_lite.claims.quantity_names`).
+        The variables of the grid (default :func:`pviaduct_lite.studies.claims.quantity_names`).
     code_hash : str, optional
         The numerics hash in the cache key (default the code's own). It covers the
         package's sources, so a ``point`` from elsewhere should pass a hash of its own

@@ -7,7 +7,7 @@ dependent modulus multiplies the assembled stiffness by one scalar.
 Bending degrees of freedom are (w1, phi1, w2, phi2) with w the transverse
 displacement and phi = sign * dw/ds the *physical* nodal rotation about the
 axis normal to the bending plane (right-hand rule); ``sign`` is +1 or -1
-according to the member's orientation (see :mod:`pviaduct_lite.cell`).
+according to the member's orientation (see :mod:`pviaduct_lite.periodic.cell`).
 """
 
 from __future__ import annotations
