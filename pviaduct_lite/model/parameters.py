@@ -13,13 +13,38 @@ except the wave azimuth ``theta_s`` which is in degrees.
 Traceback (most recent call last):
 ...
 pviaduct_lite.model.parameters.ParameterError: beta = 1.5 is outside the allowed range 0 < beta <= 1 (Cole-Cole ratio E_0/E_inf)
+
+Verification hook: ``PVIADUCT_PERTURB``
+---------------------------------------
+If the environment variable ``PVIADUCT_PERTURB`` holds a relative size delta
+(e.g. ``1e-12``), every construction of :class:`Parameters` multiplies each finite,
+non-zero float field by (1 + delta s_i), s_i = +-1 a fixed sign per field (the parity
+of the CRC-32 of its name: deterministic, and opposite for the left and the right
+bearing's springs, so the mirror symmetry of the cell is broken at the level delta),
+flipped where the perturbed value would leave the field's allowed range.  Integers,
+booleans, zeros, infinities and a value on a closed end of its range (alpha = 1 or
+beta = 1, theta_s = +-180: model switches, not measured digits) are left exact.
+:meth:`Parameters.replace` perturbs only the fields it changes (the others are already
+perturbed); a value passed to :meth:`Parameters.from_mapping` is perturbed as given.
+
+It is not a model input: it shows which outputs depend on round-off.  A result that
+is a property of the model changes by about delta (times its condition number) and
+prints the same to the digits a page shows; a result made of round-off (a ratio of two
+quantities that vanish, a statistic over them) changes at its leading digit.  The
+environment reaches notebook kernels and the worker processes of a Dask
+``LocalCluster``, so ``PVIADUCT_PERTURB=1e-12`` in front of nbval re-runs the book's
+smoke copies perturbed against their unperturbed outputs (``make test``).  Unset, empty
+or ``0``: no perturbation.
 """
 
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import json
 import math
+import os
+import zlib
 from dataclasses import dataclass, fields
 from typing import Any, Iterable, Mapping
 
@@ -43,11 +68,51 @@ _RULES: dict[str, tuple[Any, str]] = {
                 "-180 <= {n} <= 180 (degrees from +x; one full turn, each direction once)"),
     "real": (lambda x: math.isfinite(x), "any finite real number"),
     "int_pos": (lambda x: x >= 1, "integer {n} >= 1"),
+    "int_harmonics": (lambda x: x >= 1, "integer {n} >= 1, and {n} <= n_beam / "
+                      "(2 dt_elements) (half the contact samples per span)"),
     "int_even": (lambda x: x >= 2 and x % 2 == 0, "even integer {n} >= 2"),
-    "int_nonneg": (lambda x: x >= 0, "integer {n} >= 0"),
     "int_freq": (lambda x: x >= 3 and x % 2 == 1, "odd integer {n} >= 3"),
     "bool": (lambda x: True, "true or false"),
 }
+# the closed ends of a rule's range: exact model switches, never perturbed
+_EXACT: dict[str, tuple[float, ...]] = {"unit_interval": (1.0,), "azimuth": (-180.0, 180.0)}
+
+#: the environment variable of the verification hook (module docstring)
+PERTURB_VARIABLE = "PVIADUCT_PERTURB"
+# set by Parameters.replace: the names whose values are new (None: every field)
+_PERTURB_ONLY: contextvars.ContextVar[frozenset | None] = contextvars.ContextVar(
+    "pviaduct_perturb_only", default=None)
+
+
+def perturbation() -> float:
+    """The relative size delta of ``PVIADUCT_PERTURB`` (0.0 when unset or empty)."""
+    text = os.environ.get(PERTURB_VARIABLE, "").strip()
+    if not text:
+        return 0.0
+    try:
+        delta = float(text)
+    except ValueError:
+        delta = math.nan
+    if not 0.0 <= delta <= 1e-6:
+        raise ParameterError(f"{PERTURB_VARIABLE} = {text!r} is outside the allowed range "
+                             "0 <= delta <= 1e-6 (a relative size, e.g. 1e-12)")
+    return delta
+
+
+def perturbed_value(name: str, value: Any, delta: float) -> Any:
+    """``value`` of the field ``name`` as the verification hook perturbs it by the
+    relative size ``delta`` (module docstring); unchanged where the hook leaves it."""
+    rule = SPEC[name]
+    if (delta == 0.0 or name in _INT_FIELDS or isinstance(value, bool)
+            or value == 0.0 or not math.isfinite(value) or value in _EXACT.get(rule, ())):
+        return value
+    test = _RULES[rule][0]
+    sign = -1.0 if zlib.crc32(name.encode()) & 1 else 1.0
+    for s in (sign, -sign):
+        y = value * (1.0 + s * delta)
+        if test(y):
+            return y
+    return value
 
 
 @dataclass(frozen=True)
@@ -141,7 +206,12 @@ class Parameters:
         for n in changes:
             if n not in names:
                 raise ParameterError(_unknown_message(n))
-        return dataclasses.replace(self, **{n: _coerce(n, v) for n, v in changes.items()})
+        values = {n: _coerce(n, v) for n, v in changes.items()}
+        token = _PERTURB_ONLY.set(frozenset(values))      # the others are perturbed already
+        try:
+            return dataclasses.replace(self, **values)
+        finally:
+            _PERTURB_ONLY.reset(token)
 
     def with_strings(self, assignments: Iterable[str]) -> "Parameters":
         """Apply command-line style ``NAME=VALUE`` assignments."""
@@ -167,6 +237,13 @@ class Parameters:
                     f"{f.name} = {x!r} is outside the allowed range "
                     f"{text.format(n=f.name)} ({META[f.name]['meaning']})"
                 )
+        delta = perturbation()
+        if delta:                               # the verification hook (module docstring)
+            only = _PERTURB_ONLY.get()
+            for f in fields(self):
+                if only is None or f.name in only:
+                    object.__setattr__(self, f.name,
+                                       perturbed_value(f.name, getattr(self, f.name), delta))
 
     # -------------------------------------------------------- derived values
     @property
@@ -208,7 +285,7 @@ SPEC: dict[str, str] = {
     "v": "positive", "xi0": "real", "mass_ratio_v": "positive",
     "mass_ratio_w": "positive", "k_I": "positive", "k_II": "positive",
     "eta_v": "nonneg", "k_c": "contact", "g": "nonneg", "include_weight": "bool",
-    "n_harmonics": "int_nonneg", "n_freq": "int_freq", "dt_elements": "int_pos",
+    "n_harmonics": "int_harmonics", "n_freq": "int_freq", "dt_elements": "int_pos",
 }
 
 _INT_FIELDS = {"n_beam", "n_pier", "n_harmonics", "n_freq", "dt_elements"}
