@@ -120,9 +120,9 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         How the path's Fourier coefficients s_k, c[j, k] are taken: 'samples' is the
         paper's DFT of the 60 contact samples; 'integral' integrates the interpolated
         path over the span, the sample just before the joint included
-        (:func:`~pviaduct_lite.periodic.sampling.path_coefficients`), so that the step the path
-        makes at every joint does not alias; the force is then k_c (z - w) from the
-        smooth motion z of the body in contact (a series) and the exact displacement
+        (:func:`~pviaduct_lite.periodic.sampling.path_coefficients`), so that the step
+        the path makes at every joint does not alias; the force is then k_c (z - w) from
+        the smooth motion z of the body in contact (a series) and the exact displacement
         w under it, instead of the force's own series (which overshoots at the step).
     acceleration : bool
         Also the deck acceleration under the vehicle (``ModelResult.acceleration``):
@@ -132,84 +132,130 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     check_plane(plane)
     if path not in ("samples", "integral"):
         raise ValueError(f"path = {path!r}; use 'samples' (the paper's DFT) or 'integral'")
-    integral = path == "integral"
     trace = seismic_trace(p) if trace is None else trace
-    psi = trace.psi_dot
     cell = build_cell(p, plane, modulus) if cell is None else cell
-    mlc: MovingLoadCell | None = None
-    j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
-    with_weight = p.include_weight and plane == "in"
-    # the weight is real: keep the harmonic set symmetric (drop an unpaired
-    # Nyquist harmonic) so that f_{-k} = conj f_k and the response is real
-    jw = j if -j.min() == j.max() else j[j > j.min()]
-    c0: ContactResponse | None = None
-    if contact is None:
-        mlc = MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
-        # the seismic family and (with the weight) the weight family over one grid
-        requests = [(j, psi, acceleration)] + ([(jw, 0.0, False)] if with_weight else [])
-        contact, *rest = contact_responses(p, plane, requests, eps=eps, cell_solver=mlc)
-        c0 = rest[0] if rest else None
-    elif not np.array_equal(contact.j, j):
-        contact = contact.select(j)
-    if acceleration and contact.chi_tt is None:
-        raise ValueError("acceleration = True needs contact responses with chi_tt "
-                         "(contact_response(..., acceleration=True))")
-    path_contact = contact
-    has_end = np.isclose(contact.x[-1], p.L)
-    if integral and not has_end:
-        raise ValueError("path = 'integral' needs contact responses with the span's end "
-                         "(contact_response(..., with_end=True))")
-    x, t = contact.x, contact.t
-    # the path's Fourier coefficients: the integral over the samples with the span's end,
-    # or the paper's DFT of the 60 samples (an end sample, if given, left out)
-    n = len(t) - 1 if has_end and not integral else len(t)
-    t_path = t[:n]
-
-    def coefficients(values: NDArray, psi_dot: float, jj: NDArray) -> NDArray:
-        take = path_coefficients if integral else fourier_samples
-        return take(values[:n], t_path, psi_dot, p.v, p.L, jj)
-
+    units = _UnitLoads(p, plane, cell, trace, path, eps, acceleration, contact)
+    pc = units.path
     cr = seismic_response(p, plane, trace, cell=cell)
+    x, t = units.contact.x, units.contact.t
     us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
-    s_hat = coefficients(us, psi, j)
-    c = coefficients(contact.chi, psi, j).T                           # c[j, k]
-    if has_end:                    # the results at the paper's 60 samples
+    s_hat = pc.coefficients(us, trace.psi_dot, units.j)
+    c = pc.coefficients(units.contact.chi, trace.psi_dot, units.j).T      # c[j, k]
+    contact = units.contact
+    if pc.has_end:                 # the results at the paper's 60 samples
         x, t, us = x[:-1], t[:-1], us[:-1]
         contact = contact.samples(len(x))
-    omega_k = path_frequencies(j, p.v, p.L) + psi
+    omega_k = path_frequencies(units.j, p.v, p.L) + trace.psi_dot
     out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
-                      j=j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr,
-                      path_contact=path_contact)
-    def force_samples(f_hat, w_hat, w, series_of):
-        """The force at the samples: its series, or (integral path, contact spring)
-        k_c (z - w) with the body's smooth motion z_k = w_k + f_k / k_c as a series
-        and the exact displacement w under it."""
-        if integral and np.isfinite(p.k_c):
-            return p.k_c * (series_of(w_hat + f_hat / p.k_c) - w)
-        return series_of(f_hat)
-
+                      j=units.j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr,
+                      path_contact=units.contact)
     for m in models:
-        it = solve_interaction(p, m, j, c, s_hat, omega_k)
+        it = solve_interaction(p, m, units.j, c, s_hat, omega_k)
         induced = contact.chi @ it.f_hat
         w = us + induced
-        force = force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
+        force = pc.force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
         accel = (out.seismic_acceleration + contact.chi_tt @ it.f_hat
                  if acceleration else None)
         out.models[m] = ModelResult(it, force, w, induced, accel)
-    if with_weight:
-        if c0 is None:
-            mlc = mlc or MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
-            c0 = contact_response(p, plane, jw, 0.0, eps=eps, cell_solver=mlc)
-        cw = coefficients(c0.chi, 0.0, jw).T
-        chi0 = c0.chi[:len(x)]
+    if units.with_weight:
+        out.weight.update(_weight_family(p, models, units, t))
+    return out
 
-        def weight_series(a: NDArray) -> NDArray:
-            return series(a, jw, t, 0.0, p.v, p.L)
 
-        for m in models:
-            it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
-                                   path_frequencies(jw, p.v, p.L), gravity=-p.g)
-            induced = chi0 @ it.f_hat
-            force = force_samples(it.f_hat, cw.T @ it.f_hat, induced, weight_series)
-            out.weight[m] = ModelResult(it, force, induced, induced)
+@dataclass
+class _PathRule:
+    """How the path's Fourier coefficients and the force at the samples are taken
+    (the ``path`` option of :func:`vehicle_response`)."""
+
+    p: Parameters
+    integral: bool
+    has_end: bool
+    t: NDArray                 # the contact samples' times, s (with the end, if given)
+
+    @property
+    def n(self) -> int:
+        """Samples the coefficients use: with the span's end for the integral, the
+        paper's DFT of the 60 samples otherwise (an end sample, if given, left out)."""
+        return len(self.t) - 1 if self.has_end and not self.integral else len(self.t)
+
+    def coefficients(self, values: NDArray, psi_dot: float, jj: NDArray) -> NDArray:
+        take = path_coefficients if self.integral else fourier_samples
+        return take(values[:self.n], self.t[:self.n], psi_dot, self.p.v, self.p.L, jj)
+
+    def force_samples(self, f_hat: NDArray, w_hat: NDArray, w: NDArray,
+                      series_of) -> NDArray:
+        """The force at the samples: its series, or (integral path, contact spring)
+        k_c (z - w) with the body's smooth motion z_k = w_k + f_k / k_c as a series
+        and the exact displacement w under it."""
+        if self.integral and np.isfinite(self.p.k_c):
+            return self.p.k_c * (series_of(w_hat + f_hat / self.p.k_c) - w)
+        return series_of(f_hat)
+
+
+class _UnitLoads:
+    """The unit-load contact responses of one plane: the seismic family's (harmonics
+    ``j`` about psi') and, with the weight, the weight family's (``jw`` about 0), over
+    one frequency grid; or those given (a subset of their harmonics taken)."""
+
+    def __init__(self, p: Parameters, plane: str, cell: Cell, trace: SeismicTrace,
+                 path: str, eps: float, acceleration: bool,
+                 contact: ContactResponse | None) -> None:
+        integral = path == "integral"
+        self.p, self.plane, self.eps, self.integral = p, plane, eps, integral
+        self.j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
+        self.with_weight = p.include_weight and plane == "in"
+        # the weight is real: keep the harmonic set symmetric (drop an unpaired
+        # Nyquist harmonic) so that f_{-k} = conj f_k and the response is real
+        j = self.j
+        self.jw = j if -j.min() == j.max() else j[j > j.min()]
+        self.mlc: MovingLoadCell | None = None
+        self.cell = cell
+        self.weight: ContactResponse | None = None
+        if contact is None:
+            self.mlc = MovingLoadCell(cell, stride=p.dt_elements, with_end=integral)
+            requests = ([(j, trace.psi_dot, acceleration)]
+                        + ([(self.jw, 0.0, False)] if self.with_weight else []))
+            contact, *rest = contact_responses(p, plane, requests, eps=eps,
+                                               cell_solver=self.mlc)
+            self.weight = rest[0] if rest else None
+        elif not np.array_equal(contact.j, j):
+            contact = contact.select(j)
+        if acceleration and contact.chi_tt is None:
+            raise ValueError("acceleration = True needs contact responses with chi_tt "
+                             "(contact_response(..., acceleration=True))")
+        has_end = bool(np.isclose(contact.x[-1], p.L))
+        if integral and not has_end:
+            raise ValueError("path = 'integral' needs contact responses with the span's "
+                             "end (contact_response(..., with_end=True))")
+        self.contact = contact
+        self.path = _PathRule(p, integral, has_end, contact.t)
+
+    def weight_responses(self) -> ContactResponse:
+        """The weight family's unit-load responses (computed on first use)."""
+        if self.weight is None:
+            self.mlc = self.mlc or MovingLoadCell(self.cell, stride=self.p.dt_elements,
+                                                  with_end=self.integral)
+            self.weight = contact_response(self.p, self.plane, self.jw, 0.0, eps=self.eps,
+                                           cell_solver=self.mlc)
+        return self.weight
+
+
+def _weight_family(p: Parameters, models: tuple[str, ...], units: _UnitLoads,
+                   t: NDArray) -> dict[str, ModelResult]:
+    """The weight's force and displacement under each vehicle (in-plane, psi' = 0)."""
+    c0 = units.weight_responses()
+    jw = units.jw
+    cw = units.path.coefficients(c0.chi, 0.0, jw).T
+    chi0 = c0.chi[:len(t)]
+
+    def weight_series(a: NDArray) -> NDArray:
+        return series(a, jw, t, 0.0, p.v, p.L)
+
+    out = {}
+    for m in models:
+        it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
+                               path_frequencies(jw, p.v, p.L), gravity=-p.g)
+        induced = chi0 @ it.f_hat
+        force = units.path.force_samples(it.f_hat, cw.T @ it.f_hat, induced, weight_series)
+        out[m] = ModelResult(it, force, induced, induced)
     return out

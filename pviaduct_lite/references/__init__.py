@@ -11,6 +11,8 @@ Modules
 :mod:`.modal_vehicles`
     Moving mass and moving sprung mass on one span, by time integration of the
     modal model.
+:mod:`.modal_beam`
+    The modal model of the span that the vehicle integrators share.
 :mod:`.span_chains`
     The same vehicles on a row of decoupled spans, the vehicle state carried
     span to span, and the periodic fixed point.

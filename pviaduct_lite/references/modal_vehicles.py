@@ -50,126 +50,16 @@ import math
 from collections.abc import Mapping
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
+from numpy.typing import NDArray
 
-from .moving_force import free_modal, natural_frequencies
-from .validation import (check_beam, check_method, check_rtol, check_times, count, finite,
-                         nonneg, positive)
+from .modal_beam import (beam_atol, entry_state, integrate, modal_block, row_dot, setup,
+                         with_free_vibration)
+from .validation import nonneg, positive
 
 __all__ = [
     "moving_mass",
     "moving_sprung_mass",
 ]
-
-
-# ------------------------------------------------------------- modal model
-class _Beam:
-    """Modal data of the span and the mode shapes at the contact point x = v t."""
-
-    def __init__(self, L: float, EI: float, mu: float, v: float, c: float, N: int) -> None:
-        self.L, self.v, self.c, self.N = L, v, c, N
-        self.k = np.arange(1, N + 1) * np.pi / L            # n pi / L, 1/m
-        self.omega = natural_frequencies(N, L=L, EI=EI, mu=mu)
-        self.zeta = 0.5 * c * self.omega
-        self.mb = 0.5 * mu * L                               # modal mass, kg
-        self.K = self.omega ** 2                             # q'' = -K q - C q' + ...
-        self.C = c * self.omega ** 2
-
-    def shapes(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
-        """phi_n(vt), phi_n'(vt), phi_n''(vt); zero when the contact is off the span."""
-        t = np.asarray(t, float)
-        xc = self.v * t
-        on = ((xc >= 0) & (xc <= self.L))[..., None]
-        arg = xc[..., None] * self.k
-        phi = np.where(on, np.sin(arg), 0.0)
-        dphi = np.where(on, self.k * np.cos(arg), 0.0)
-        return phi, dphi, -self.k ** 2 * phi
-
-
-def _time_grid(T: float, t_end: float, dt: float | None) -> tuple[NDArray, NDArray]:
-    """Output times on the span [0, min(T, t_end)] and after it (T, t_end].
-
-    The crossing is cut into an even number of equal intervals no longer than
-    dt (default T/400), so t = T/2 (vehicle at midspan) and t = T are samples.
-    """
-    t_on = min(T, t_end)
-    if dt is None:
-        dt = T / 400.0
-    m = max(2, math.ceil(t_on / dt - 1e-9))
-    m += m % 2
-    grid_on = np.linspace(0.0, t_on, m + 1)
-    if t_end > T:
-        m2 = max(1, math.ceil((t_end - T) / dt - 1e-9))
-        grid_after = np.linspace(T, t_end, m2 + 1)[1:]
-    else:
-        grid_after = np.empty(0)
-    return grid_on, grid_after
-
-
-def _integrate(A_of_t, b_of_t, y0: NDArray, t_grid: NDArray, atol: NDArray,
-               rtol: float, method: str = "BDF") -> NDArray:
-    """Integrate the linear time-varying system y' = A(t) y + b(t) (scipy solve_ivp).
-
-    The exact Jacobian A(t) is supplied.  Default BDF (variable order 1-5):
-    the Kelvin-Voigt damping makes the high modes stiff (eigenvalues down to
-    -c omega_N^2), and with rigid contact the stiff part of A(t) turns with
-    the contact point (the added mass M phi phi^T couples into omega_n^2);
-    scipy's Radau keeps one Jacobian per step for its three stages, its
-    simplified Newton iteration then converges only for tiny steps (~50x
-    slower at 60 modes), while BDF has one implicit stage per step.  BDF,
-    LSODA and Radau converge to the same solution (tested at 20 modes).
-    """
-    sol = solve_ivp(lambda t, y: A_of_t(t) @ y + b_of_t(t), (t_grid[0], t_grid[-1]), y0,
-                    method=method, t_eval=t_grid, rtol=rtol, atol=atol,
-                    jac=lambda t, y: A_of_t(t))
-    if not sol.success:  # pragma: no cover - tolerances are validated upstream
-        raise RuntimeError(f"time integration failed: {sol.message}")
-    return sol.y.T
-
-
-def _scales(beam: _Beam, weight: float, EI: float) -> tuple[float, float]:
-    """Displacement and velocity scales w_ref, w_ref omega_ref for the tolerances."""
-    L = beam.L
-    w_ref = weight * L ** 3 / (48 * EI) if weight > 0 else 1e-6 * L
-    return w_ref, w_ref * max(beam.omega[0], math.pi * beam.v / L)
-
-
-def _beam_atol(beam: _Beam, w_ref: float, p_ref: float, rtol: float, n: int) -> NDArray:
-    """Absolute tolerances: q_n to rtol w_ref / n^2, q_n' to rtol p_ref / n.
-
-    The contact force contains the modal elastic and damping forces
-    m_b omega_n^2 (q_n + c q_n') with omega_n ~ n^2, so a uniform tolerance
-    lets the (small, n^-4) high modes spoil f.  The exponents are a measured
-    compromise: at rtol = 1e-9 the realistic crossing (L = 32 m, v = 100 m/s,
-    M = 1.75e5 kg, 60 modes) matches an rtol = 1e-12 run to 6e-10 in w and
-    2e-7 of the weight in f; n^-4, n^-3 is 100x more accurate and 3x slower.
-    """
-    N = beam.N
-    m = np.arange(1, N + 1, dtype=float)
-    atol = np.full(n, rtol * w_ref)
-    atol[:N] = rtol * w_ref / m ** 2
-    atol[N:2 * N] = rtol * p_ref / m
-    return atol
-
-
-def _after_exit(beam: _Beam, q: NDArray, p: NDArray, T: float, grid_after: NDArray):
-    """Free vibration of the beam once the vehicle has left (closed form)."""
-    tau = (grid_after - T)[:, None]
-    return free_modal(q, p, beam.omega, beam.zeta, tau)
-
-
-
-def _vehicle_state(vehicle_state: Mapping[str, float] | None, keys: tuple[str, ...],
-                   case: str) -> NDArray:
-    """Entry state of the vehicle as an array in the order ``keys`` (None: all zero)."""
-    if vehicle_state is None:
-        return np.zeros(len(keys))
-    if not isinstance(vehicle_state, Mapping) or set(vehicle_state) != set(keys):
-        given = sorted(vehicle_state) if isinstance(vehicle_state, Mapping) else vehicle_state
-        raise ValueError(f"vehicle_state = {given!r} is outside the allowed range: with "
-                         f"{case} a mapping with exactly the keys {keys}")
-    return np.array([finite(f"vehicle_state[{k!r}]", vehicle_state[k]) for k in keys])
 
 
 def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
@@ -228,11 +118,11 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
     rtol : float
         Relative tolerance of the integrator, 1e-13..1e-3 (absolute
         tolerances are set from the static deflection scale times rtol).
-        At the default 1e-9 the realistic crossing (see ``_beam_atol``) is
+        At the default 1e-9 the realistic crossing (see :func:`.modal_beam.beam_atol`) is
         reproduced to ~1e-9 in w and ~3e-7 M g in f by a run at rtol = 1e-12
         (and BDF, LSODA and Radau agree).
     method : {"BDF", "LSODA", "Radau"}
-        solve_ivp method (see ``_integrate``; Radau is much slower with
+        solve_ivp method (see :func:`.modal_beam.integrate`; Radau is much slower with
         rigid contact).
     vehicle_state : mapping, optional
         State of the mass at entry (the beam is always at rest and undeformed
@@ -261,53 +151,6 @@ def moving_mass(*, L: float, EI: float, mu: float, v: float, c: float, M: float,
                          vehicle_state=vehicle_state)[0]
 
 
-def _setup(L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, weight):
-    """Checks shared by the vehicle integrators; the beam, time grids and the
-    modal part of the state matrix (states q, q' first, 2 N of them)."""
-    L, EI, mu, v, c = check_beam(L, EI, mu, v, c)
-    N = count("n_modes", n_modes)
-    rtol = check_rtol(rtol)
-    method = check_method(method)
-    T = L / v
-    t_end, dt = check_times(T, t_end, dt)
-    beam = _Beam(L, EI, mu, v, c, N)
-    grid_on, grid_after = _time_grid(T, t_end, dt)
-    w_ref, p_ref = _scales(beam, weight, EI)
-    return beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref
-
-
-def _modal_block(beam, N: int, n: int) -> NDArray:
-    """State matrix (n x n) with the beam's modal equations in its first 2 N rows."""
-    iq, ip = slice(0, N), slice(N, 2 * N)
-    A0 = np.zeros((n, n))
-    A0[iq, ip] = np.eye(N)
-    A0[ip, iq] = -np.diag(beam.K)
-    A0[ip, ip] = -np.diag(beam.C)
-    return A0
-
-
-def _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle_keys):
-    """Append the beam's free vibration after the exit (vehicle entries NaN, f = 0),
-    and x = v t, w_mid = w(L/2, t)."""
-    if grid_after.size:
-        qa, pa = _after_exit(beam, out["q"][-1], out["qdot"][-1], T, grid_after)
-        nan = np.full(grid_after.size, np.nan)
-        out["t"] = np.concatenate([grid_on, grid_after])
-        out["f"] = np.concatenate([out["f"], np.zeros(grid_after.size)])
-        out["q"] = np.concatenate([out["q"], qa])
-        out["qdot"] = np.concatenate([out["qdot"], pa])
-        for key in vehicle_keys:
-            out[key] = np.concatenate([out[key], nan])
-    out["x"] = beam.v * out["t"]
-    out["w_mid"] = out["q"] @ np.sin(beam.k * beam.L / 2)
-    return out
-
-
-def _dot(a: NDArray, b: NDArray) -> NDArray:
-    """Row-wise dot product of (nt, N) arrays."""
-    return np.einsum("tn,tn->t", a, b)
-
-
 def mass_crossing(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, method,
                   vehicle_state) -> tuple[dict[str, NDArray], dict[str, float]]:
     """:func:`moving_mass` and the vehicle state at the last on-span sample (exit)."""
@@ -316,16 +159,16 @@ def mass_crossing(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, metho
     k_c = float(k_c)
     if not (k_c > 0 and not math.isnan(k_c)):
         raise ValueError(f"k_c = {k_c!r} is outside the allowed range 0 < k_c <= inf")
-    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = _setup(
+    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = setup(
         L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, M * g)
     v, mb, Kd, Cd = beam.v, beam.mb, beam.K, beam.C
     rigid = math.isinf(k_c)
     keys = () if rigid else ("z", "zdot")
-    state0 = _vehicle_state(vehicle_state, keys, "rigid contact (k_c = inf)" if rigid
+    state0 = entry_state(vehicle_state, keys, "rigid contact (k_c = inf)" if rigid
                             else "a contact spring")
     n = 2 * N if rigid else 2 * N + 2
     iq, ip = slice(0, N), slice(N, 2 * N)
-    A0 = _modal_block(beam, N, n)
+    A0 = modal_block(beam, N, n)
 
     if rigid:
         def parts(t):
@@ -368,22 +211,22 @@ def mass_crossing(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, metho
             b[ip] = phi * M * g / mb
             return b
 
-    atol = _beam_atol(beam, w_ref, p_ref, rtol, n)
+    atol = beam_atol(beam, w_ref, p_ref, rtol, n)
     if not rigid:
         atol[2 * N] = rtol * min(w_ref, M * g / k_c) if g > 0 else rtol * w_ref
         atol[2 * N + 1] = rtol * p_ref
     y0 = np.zeros(n)
     y0[2 * N:] = state0                   # the beam is at rest and undeformed at entry
-    Y = _integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
+    Y = integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
     exit_state = dict(zip(keys, (float(y) for y in Y[-1, 2 * N:])))
     q, p = Y[:, iq], Y[:, ip]
     phi, dphi, ddphi = beam.shapes(grid_on)
-    w = _dot(phi, q)
-    wdot = _dot(phi, p) + v * _dot(dphi, q)
+    w = row_dot(phi, q)
+    wdot = row_dot(phi, p) + v * row_dot(dphi, q)
     if rigid:
-        gam = 1.0 / (1.0 + M * _dot(phi, phi) / mb)
-        r = 2 * v * _dot(dphi, p) + v ** 2 * _dot(ddphi, q)
-        phia0 = -_dot(phi, Kd * q + Cd * p)
+        gam = 1.0 / (1.0 + M * row_dot(phi, phi) / mb)
+        r = 2 * v * row_dot(dphi, p) + v ** 2 * row_dot(ddphi, q)
+        phia0 = -row_dot(phi, Kd * q + Cd * p)
         f = gam * (M * g - M * r - M * phia0)
     else:
         z = Y[:, 2 * N]
@@ -393,7 +236,7 @@ def mass_crossing(*, L, EI, mu, v, c, M, g, k_c, n_modes, dt, t_end, rtol, metho
     if not rigid:
         out["z"], out["zdot"] = z, Y[:, 2 * N + 1]
         vehicle += ["z", "zdot"]
-    return _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
+    return with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
 
 
 def moving_sprung_mass(*, L: float, EI: float, mu: float, v: float, c: float, M_w: float,
@@ -492,18 +335,18 @@ def sprung_mass_crossing(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mo
     k_I, k_II = positive("k_I", k_I), positive("k_II", k_II)
     eta_v = nonneg("eta_v", eta_v)
     g = nonneg("g", g)
-    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = _setup(
+    beam, N, rtol, method, T, grid_on, grid_after, w_ref, p_ref = setup(
         L, EI, mu, v, c, n_modes, rtol, method, t_end, dt, (M_w + M_v) * g)
     v, mb, Kd, Cd = beam.v, beam.mb, beam.K, beam.C
     internal = eta_v > 0
     keys = ("z_v", "zdot_v", "d") if internal else ("z_v", "zdot_v")
-    state0 = _vehicle_state(vehicle_state, keys,
+    state0 = entry_state(vehicle_state, keys,
                             "eta_v > 0" if internal else "eta_v = 0 (d is not a state)")
     k_s = k_I * k_II / (k_I + k_II)
     n = 2 * N + 2 + (1 if internal else 0)
     iq, ip = slice(0, N), slice(N, 2 * N)
     iz, izd, idd = 2 * N, 2 * N + 1, 2 * N + 2
-    A0 = _modal_block(beam, N, n)
+    A0 = modal_block(beam, N, n)
     A0[iz, izd] = 1.0
 
     def fV_row(phi):
@@ -543,26 +386,26 @@ def sprung_mass_crossing(*, L, EI, mu, v, c, M_w, M_v, k_I, k_II, eta_v, g, n_mo
         b[ip] = phi * gam * (M_w + M_v) * g / mb
         return b
 
-    atol = _beam_atol(beam, w_ref, p_ref, rtol, n)
+    atol = beam_atol(beam, w_ref, p_ref, rtol, n)
     atol[izd] = rtol * p_ref
     if internal:
         atol[idd] = rtol * min(w_ref, M_v * g / k_I) if g > 0 else rtol * w_ref
     y0 = np.zeros(n)
     y0[2 * N:] = state0                   # the beam is at rest and undeformed at entry
-    Y = _integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
+    Y = integrate(A_of_t, b_of_t, y0, grid_on, atol, rtol, method)
     exit_state = dict(zip(keys, (float(y) for y in Y[-1, 2 * N:])))
     q, p = Y[:, iq], Y[:, ip]
     z_v, zd_v = Y[:, iz], Y[:, izd]
     phi, dphi, ddphi = beam.shapes(grid_on)
-    w = _dot(phi, q)
-    wdot = _dot(phi, p) + v * _dot(dphi, q)
+    w = row_dot(phi, q)
+    wdot = row_dot(phi, p) + v * row_dot(dphi, q)
     f_V = M_v * g + (k_I * Y[:, idd] if internal else k_s * (z_v - w))
-    gam = 1.0 / (1.0 + M_w * _dot(phi, phi) / mb)
-    r = 2 * v * _dot(dphi, p) + v ** 2 * _dot(ddphi, q)
-    phia0 = -_dot(phi, Kd * q + Cd * p)
+    gam = 1.0 / (1.0 + M_w * row_dot(phi, phi) / mb)
+    r = 2 * v * row_dot(dphi, p) + v ** 2 * row_dot(ddphi, q)
+    phia0 = -row_dot(phi, Kd * q + Cd * p)
     f = gam * (M_w * g + f_V - M_w * r - M_w * phia0)
     out: dict[str, NDArray] = {"t": grid_on, "f": f, "w": w, "q": q, "qdot": p,
                                "f_V": f_V, "z_v": z_v, "zdot_v": zd_v, "wdot": wdot}
     vehicle = ("w", "wdot", "f_V", "z_v", "zdot_v")
-    return _with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
+    return with_free_vibration(out, beam, T, grid_on, grid_after, vehicle), exit_state
 

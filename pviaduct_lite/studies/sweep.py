@@ -26,6 +26,7 @@ SI units throughout (``theta_s`` in degrees), as in :mod:`pviaduct_lite.model.pa
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import itertools
 import json
@@ -260,7 +261,6 @@ def run_sweep(base: Parameters, grid: Mapping[str, Sequence[float]], out: str | 
     (NaN only where the point function itself returns it, as for a plane the wave
     does not excite).
     """
-    import xarray as xr
     from tqdm.auto import tqdm
 
     t0 = time.perf_counter()
@@ -285,58 +285,105 @@ def run_sweep(base: Parameters, grid: Mapping[str, Sequence[float]], out: str | 
                initial=cached)
     bar.set_postfix(done=0, cached=cached, failed=0)
     if todo:
-        own_cluster = None
-        if client is None:
-            from distributed import Client
-            if scheduler:
-                client = Client(scheduler)
-            else:
-                own_cluster = local_cluster(workers)
-                client = Client(own_cluster)
-            own_client = client
-        else:
-            own_client = None
-        try:
-            from distributed import as_completed
-            # a task key of this run only: the scheduler serves a key it still holds
-            # (an erred point of a previous run on the same client) without recomputing
-            run = uuid.uuid4().hex[:8]
-            futures = {client.submit(_evaluate, point, points[i], numerics, pure=False,
-                                     key=f"point-{keys[i][:16]}-{i}-{run}"): i for i in todo}
-            done = 0
-            for fut in as_completed(futures):
-                i = futures[fut]
-                try:
-                    vals, seconds = fut.result()
-                    missing = sorted(set(quantities) - set(vals))
-                    if missing:
-                        raise ValueError(f"the point function returned no value for "
-                                         f"{', '.join(missing)}")
-                except Exception as err:          # the point's own error: report, go on
-                    msg = "".join(traceback.format_exception_only(type(err), err)).strip()
-                    failures.append(Failure(coords=coords[i], error=msg))
-                    bar.write(f"point {coords[i]} failed: {msg}")
-                else:
-                    results[i] = vals
-                    _write_atomic(cache / f"{keys[i]}.json",
-                                  _point_doc(points[i], numerics, code_hash, vals, seconds))
-                    done += 1
-                bar.update(1)
-                bar.set_postfix(done=done, cached=cached, failed=len(failures))
-        finally:
-            if own_client is not None:
-                own_client.close()
-            if own_cluster is not None:
-                own_cluster.close()
+        batch = _Batch(point, points, numerics, keys, coords, quantities, code_hash, cache)
+        with _connected(client, scheduler, workers) as c:
+            batch.run(c, todo, results, failures, bar, cached)
     bar.close()
+    ds = _dataset(base, names, values, numerics, code_hash, quantities, results, failures,
+                  coords)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "grid.nc"
+    tmp = out / ".grid.nc.tmp"
+    ds.to_netcdf(tmp, engine="scipy")
+    os.replace(tmp, path)
+    return SweepResult(dataset=ds, computed=len(todo) - len(failures), cached=cached,
+                       failures=failures, seconds=time.perf_counter() - t0, path=path)
+
+
+@contextlib.contextmanager
+def _connected(client: Any, scheduler: str | None, workers: int | None):
+    """The client to submit to: the one given, one to ``scheduler``, or one to a
+    LocalCluster of ``workers`` processes; what is started here is closed on exit."""
+    if client is not None:
+        yield client
+        return
+    from distributed import Client
+
+    own_cluster = None if scheduler else local_cluster(workers)
+    own_client = Client(scheduler) if scheduler else Client(own_cluster)
+    try:
+        yield own_client
+    finally:
+        own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+
+
+@dataclass
+class _Batch:
+    """The points of a sweep that are not cached, submitted to a Dask client."""
+
+    point: Callable
+    points: list[Parameters]
+    numerics: Numerics
+    keys: list[str]
+    coords: list[dict[str, float]]
+    quantities: dict[str, tuple]
+    code_hash: str
+    cache: Path
+
+    def run(self, client: Any, todo: list[int], results: dict[int, dict[str, float]],
+            failures: list[Failure], bar: Any, cached: int) -> None:
+        """Compute the points ``todo`` into ``results`` (and the cache); a point that
+        raises or lacks a quantity goes to ``failures`` and the others complete."""
+        from distributed import as_completed
+
+        # a task key of this run only: the scheduler serves a key it still holds
+        # (an erred point of a previous run on the same client) without recomputing
+        run = uuid.uuid4().hex[:8]
+        futures = {client.submit(_evaluate, self.point, self.points[i], self.numerics,
+                                 pure=False, key=f"point-{self.keys[i][:16]}-{i}-{run}"): i
+                   for i in todo}
+        done = 0
+        for fut in as_completed(futures):
+            i = futures[fut]
+            try:
+                vals, seconds = fut.result()
+                missing = sorted(set(self.quantities) - set(vals))
+                if missing:
+                    raise ValueError(f"the point function returned no value for "
+                                     f"{', '.join(missing)}")
+            except Exception as err:          # the point's own error: report, go on
+                msg = "".join(traceback.format_exception_only(type(err), err)).strip()
+                failures.append(Failure(coords=self.coords[i], error=msg))
+                bar.write(f"point {self.coords[i]} failed: {msg}")
+            else:
+                results[i] = vals
+                _write_atomic(self.cache / f"{self.keys[i]}.json",
+                              _point_doc(self.points[i], self.numerics, self.code_hash,
+                                         vals, seconds))
+                done += 1
+            bar.update(1)
+            bar.set_postfix(done=done, cached=cached, failed=len(failures))
+
+
+def _dataset(base: Parameters, names: list[str], values: dict[str, list[float]],
+             numerics: Numerics, code_hash: str, quantities: dict[str, tuple],
+             results: dict[int, dict[str, float]], failures: list[Failure],
+             coords: list[dict[str, float]]):
+    """The labelled grid: one variable per quantity (NaN where a point failed), the
+    ``failed`` flag, the base parameters, numerics, hash and failures as attributes."""
+    import xarray as xr
+
+    n_points = len(coords)
     shape = tuple(len(values[n]) for n in names)
     data = {}
     for q, meta in quantities.items():
-        a = np.full(len(points), np.nan)
+        a = np.full(n_points, np.nan)
         for i, r in results.items():
             a[i] = r.get(q, np.nan)
         data[q] = (names, a.reshape(shape), {"units": meta[0], "long_name": meta[1]})
-    failed = np.zeros(len(points), np.int8)
+    failed = np.zeros(n_points, np.int8)
     for fl in failures:
         failed[coords.index(fl.coords)] = 1
     data["failed"] = (names, failed.reshape(shape),
@@ -348,14 +395,7 @@ def run_sweep(base: Parameters, grid: Mapping[str, Sequence[float]], out: str | 
                      "numerics_hash": code_hash,
                      "failures": json.dumps([{"coords": f.coords, "error": f.error}
                                              for f in failures])})
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "grid.nc"
-    tmp = out / ".grid.nc.tmp"
-    ds.to_netcdf(tmp, engine="scipy")
-    os.replace(tmp, path)
-    return SweepResult(dataset=ds, computed=len(todo) - len(failures), cached=cached,
-                       failures=failures, seconds=time.perf_counter() - t0, path=path)
-
+    return ds
 
 def _unit(name: str) -> str:
     """The SI unit of a parameter, from data/paper.json."""
