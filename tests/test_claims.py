@@ -171,8 +171,84 @@ def test_unloading_limit_amplitude_reaches_the_limit():
         loss = ContactLoss(model=m, x=r.x, f_weight=np.real(r.weight[m].force),
                            f_seismic=r.models[m].force, Gamma_a=TINY.Gamma_a,
                            Q=static_wheel_load(TINY, m))
+        plane = ContactLoss.from_plane(r, ex.params, m)          # what claim_point uses
+        assert plane.gamma_at(claims.UNLOADING_LIMIT) == loss.gamma_at(claims.UNLOADING_LIMIT)
         g = q[f"gamma_limit_{m}"]
         if g > 0:
             assert_allclose(loss.unloading(g), claims.UNLOADING_LIMIT, rtol=1e-12)
         else:
             assert loss.unloading(0.0) >= claims.UNLOADING_LIMIT
+
+
+def test_reached_from_never_where_a_quantity_vanishes():
+    """Gamma_a limit / value, inf where the value is 0 (vanished), NaN kept; the smallest
+    and the median over the points that reach the limit only."""
+    r = claims.reached_from([0.0, 1e-3, 4e-3, math.nan], 2e-3, 0.01)
+    assert_allclose(r.amplitudes[1:3], [0.02, 0.005], rtol=1e-15)
+    assert r.amplitudes[0] == math.inf and math.isnan(r.amplitudes[3])
+    assert (r.smallest, r.median, r.reached, r.never) == (0.005, 0.0125, 2, 1)
+    # amplitudes given directly (gamma_limit_*): 0 = the weight alone, inf = never
+    g = claims.reached_from([0.0, 3e-3, math.inf], None, 0.01)
+    assert (g.smallest, g.median, g.reached, g.never) == (0.0, 1.5e-3, 2, 1)
+    none = claims.reached_from([0.0, 0.0], 2e-3, 0.01)
+    assert math.isnan(none.smallest) and math.isnan(none.median) and none.never == 2
+    with pytest.raises(ValueError, match="limit"):
+        claims.reached_from([1.0], 0.0, 0.01)
+
+
+def test_what_vanishes_is_an_exact_zero_and_stays_so_when_perturbed(monkeypatch):
+    """The joint step at broadside and a plane the wave does not reach (theta_s = 0, 180)
+    are exact zeros / NaN, not round-off; the summary of the amplitudes at which the joint
+    step reaches 2 mm over broadside and an oblique wave does not change when every input
+    moves by 1e-12 (PVIADUCT_PERTURB), where the old quotient of round-off did."""
+    from pviaduct_lite.model.parameters import PERTURB_VARIABLE
+
+    def points():
+        return {th: claims.claim_point(TINY.replace(theta_s=th, f_s=2.0), NUM)
+                for th in (0.0, 30.0, 90.0, 180.0)}
+
+    monkeypatch.delenv(PERTURB_VARIABLE, raising=False)
+    q = points()
+    assert q[90.0]["joint_step_in"] == 0.0 and q[90.0]["joint_step_out"] == 0.0
+    assert q[90.0]["joint_kink_in"] > 0 and q[30.0]["joint_step_in"] > 0
+    for th in (0.0, 180.0):
+        assert q[th]["force_ratio_mean_in"] > 0 and q[th]["joint_step_in"] > 0
+        for n in claims.PLANE_QUANTITIES:
+            v = q[th][f"{n}_out"]
+            assert v == 0.0 or math.isnan(v), (th, n, v)
+        assert math.isnan(q[th]["force_ratio_mean_out"]) and q[th]["accel_max_mss_out"] == 0
+    r = claims.reached_from([q[30.0]["joint_step_in"], q[90.0]["joint_step_in"]], 2e-3,
+                            TINY.Gamma_a)
+    assert r.never == 1 and r.reached == 1 and r.median == r.smallest
+    monkeypatch.setenv(PERTURB_VARIABLE, "1e-12")
+    qp = points()
+    assert qp[90.0]["joint_step_in"] == 0.0
+    rp = claims.reached_from([qp[30.0]["joint_step_in"], qp[90.0]["joint_step_in"]], 2e-3,
+                             TINY.Gamma_a)
+    assert f"{rp.median:.6e} {rp.never}" == f"{r.median:.6e} {r.never}"
+    for th in q:
+        for n, v in q[th].items():
+            if not math.isnan(v):
+                # a quantity of the model moves by ~ 1e-12 (its condition number at
+                # most 1e6 here); a dN is a difference of two such
+                assert v == pytest.approx(qp[th][n], rel=1e-6, abs=1e-9), (th, n)
+
+
+def test_one_implementation_of_the_mass_mss_comparisons():
+    """The claim map's comparisons and the chapter-7 findings are the same numbers
+    (example.model_comparison), bit for bit."""
+    from pviaduct_lite.studies.example import findings, model_comparison
+
+    ex = run_example(TINY.replace(f_s=2.0, theta_s=40.0), eps=0.3, path="integral")
+    fd = findings(ex)
+    for plane in ("in", "out"):
+        c = model_comparison(ex.planes[plane])
+        assert claims.comparisons(ex.planes[plane]) == {k: c[k] for k in claims.COMPARISONS}
+        for k, v in fd[plane].items():
+            if not k.startswith("holds"):
+                assert v == c[k], k
+        fm = np.abs(ex.planes[plane].models["mass"].force)
+        fs = np.abs(ex.planes[plane].models["mss"].force)
+        assert c["force_ratio_pointwise_min"] == (fm / fs).min()
+        assert c["force_variation_ratio"] == pytest.approx(np.ptp(fm) / np.ptp(fs),
+                                                           rel=1e-15)

@@ -97,3 +97,19 @@ def test_timedomain_writes_the_check_and_its_extrapolation(tmp_path):
         e = np.array(ex["last_span"][m]["force"]["time_domain"])
         np.testing.assert_allclose(e, (4 * f - c) / 3, rtol=0, atol=1e-9 * np.abs(c).max())
         assert len(ex["agreement"][m]) == 2
+
+
+@pytest.mark.parametrize("args", [
+    ("example", "--json", "{out}", "--param", "n_harmonics=0"),
+    ("sweep", "--out", "{dir}", "--grid", "n_harmonics=0:2:3", "--workers", "1"),
+    ("sweep", "--out", "{dir}", "--grid", "f_s=1:2:2", "--param", "n_harmonics=0",
+     "--workers", "1"),
+])
+def test_no_harmonic_is_a_named_error(tmp_path, args):
+    """N = 0 (the mean alone) is not a series of the path: the command stops before any
+    work, naming n_harmonics and its allowed range, and writes nothing."""
+    out, folder = tmp_path / "e.json", tmp_path / "sweep"
+    r = run(*(a.format(out=out, dir=folder) for a in args))
+    assert r.returncode == 2, r.stderr
+    assert "n_harmonics = 0 is outside the allowed range integer n_harmonics >= 1" in r.stderr
+    assert not out.exists() and not (folder / "points").exists()

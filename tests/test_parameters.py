@@ -149,3 +149,84 @@ def test_derived_masses(paper):
     assert_allclose(paper.M_w, 7.776e5 / 5 / 8, rtol=1e-15)
     assert_allclose(paper.M, 7.776e5 / 5 * (1 + 1 / 8), rtol=1e-15)
     assert_allclose(paper.omega_s, 2 * math.pi * 3.0, rtol=1e-15)
+
+
+# --- n_harmonics: N >= 1 (the series needs a harmonic besides the mean) -------------------
+@pytest.mark.parametrize("value", [0, -1])
+def test_n_harmonics_below_one_is_named(paper, value):
+    with pytest.raises(ParameterError) as info:
+        paper.replace(n_harmonics=value)
+    msg = str(info.value)
+    assert "n_harmonics" in msg and "integer n_harmonics >= 1" in msg, msg
+    assert paper.replace(n_harmonics=1).n_harmonics == 1
+
+
+# --- the verification hook PVIADUCT_PERTURB ------------------------------------------------
+from pviaduct_lite.model import parameters as pm  # noqa: E402
+
+
+def _nominal(monkeypatch):
+    monkeypatch.delenv(pm.PERTURB_VARIABLE, raising=False)
+    return Parameters.paper()
+
+
+def test_perturbation_is_off_when_unset_empty_or_zero(monkeypatch):
+    ref = _nominal(monkeypatch).as_dict()
+    for text in ("", "0", " 0.0 "):
+        monkeypatch.setenv(pm.PERTURB_VARIABLE, text)
+        assert Parameters.paper().as_dict() == ref
+
+
+@pytest.mark.parametrize("delta", [1e-12, 1e-8])
+def test_perturbation_moves_every_float_by_delta_and_keeps_the_rest(monkeypatch, delta):
+    nominal = _nominal(monkeypatch)
+    ref = nominal.as_dict()
+    monkeypatch.setenv(pm.PERTURB_VARIABLE, repr(delta))
+    p = Parameters.paper()
+    got = p.as_dict()
+    signs = set()
+    for name, x in ref.items():
+        y = got[name]
+        assert type(y) is type(x), name
+        if isinstance(x, (bool, int)) or x == 0 or math.isinf(x) or x in (1.0, 180.0):
+            assert y == x, name                  # integers, flags, zeros, inf, bounds exact
+            continue
+        rel = y / x - 1
+        # the stated relative size, to the rounding of one multiplication
+        assert abs(abs(rel) - delta) <= 4 * 2.2e-16, (name, rel)
+        signs.add(math.copysign(1.0, rel))
+        # the sign is fixed per field: the same in a second construction
+        assert Parameters.paper().as_dict()[name] == y
+    assert signs == {-1.0, 1.0}
+    # opposite signs on the two bearings: the cell's mirror symmetry is broken
+    for d in ("ux", "uz", "ry", "rx", "uy", "rz"):
+        a, b = got[f"k_lp_{d}"] / ref[f"k_lp_{d}"] - 1, got[f"k_rp_{d}"] / ref[f"k_rp_{d}"] - 1
+        assert a * b < 0, d
+
+
+def test_perturbation_respects_ranges_and_replace_perturbs_only_the_change(monkeypatch):
+    nominal = _nominal(monkeypatch)
+    monkeypatch.setenv(pm.PERTURB_VARIABLE, "1e-9")
+    p = Parameters.paper()
+    # a closed end of a range (a model switch) stays exact; an open end is never crossed
+    q = p.replace(beta=1.0, alpha=1.0, theta_s=-180.0, nu=0.5 * (1 - 1e-10))
+    assert (q.beta, q.alpha, q.theta_s) == (1.0, 1.0, -180.0)
+    assert q.nu < 0.5 and abs(q.nu / (0.5 * (1 - 1e-10)) - 1) == pytest.approx(1e-9, rel=1e-6)
+    # the sign that would leave the range is flipped (alpha and nu_s have s = +1)
+    for name, value in (("alpha", 1 - 1e-10), ("nu_s", 0.5 - 1e-11)):
+        y = getattr(p.replace(**{name: value}), name)
+        assert pm._RULES[pm.SPEC[name]][0](y), name
+        assert abs(y / value - 1 + 1e-9) < 1e-15, name             # (1 - delta), not 1 + delta
+        assert abs(pm.perturbed_value(name, 0.3, 1e-9) / 0.3 - 1 - 1e-9) < 1e-15
+    # replace: the new value is perturbed once, the others are not perturbed again
+    r = p.replace(v=80.0)
+    assert abs(abs(r.v / 80.0 - 1) - 1e-9) < 1e-15
+    assert {n for n, x in r.as_dict().items() if x != p.as_dict()[n]} == {"v"}
+    assert p.replace(v=80.0).replace(g=9.0).L == p.L != nominal.L
+
+
+def test_perturbation_value_is_checked(monkeypatch):
+    for text in ("lots", "-1e-12", "0.1", "nan"):
+        monkeypatch.setenv(pm.PERTURB_VARIABLE, text)
+        with pytest.raises(ParameterError, match="PVIADUCT_PERTURB"):
+            Parameters.paper()

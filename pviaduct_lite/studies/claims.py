@@ -24,8 +24,14 @@ and the deck acceleration) and returns plain floats:
 
 All amplitudes are moduli of the complex seismic family: over a crossing of many spans
 its phase takes every value (:mod:`pviaduct_lite.studies.contact`), so the modulus is the
-largest value the crossing reaches.  A ratio is NaN where the wave does not excite
-the plane (out-of-plane at theta_s = 0, where the MSS force is exactly zero).  SI units.
+largest value the crossing reaches.  A quantity that vanishes by the physics is stored
+as an exact zero, never as the round-off the computation leaves of it
+(:func:`pviaduct_lite.studies.contact.vanishes`, at most 1e-6 of its scale): where the wave
+does not excite a plane (out-of-plane at theta_s = 0 or 180 deg) its ratios, fractions
+and frequencies are NaN and its amplitudes 0; the joint step at theta_s = 90 deg (every
+pier in phase) is 0.  :func:`reached_from` turns a map of a check's quantity into the
+wave amplitudes at which it reaches its limit: never (inf) where it vanishes, and
+those points left out of the smallest and the median.  SI units.
 """
 
 from __future__ import annotations
@@ -36,9 +42,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .contact import ContactLoss, static_wheel_load
+from .contact import ContactLoss, plane_excited, vanishes
 from ..periodic.coupling import PlaneResult, vehicle_response
-from .example import Example, run_example
+from .example import Example, model_comparison, run_example
 from ..model.parameters import ParameterError, Parameters
 from ..model.planes import DOF_NAMES, PLANES, TRANSVERSE
 from ..periodic.sampling import harmonics_for, sampling
@@ -134,7 +140,8 @@ PLANE_QUANTITIES: dict[str, tuple[str, str]] = {
     "felt_freq_mass": ("Hz", "|psi' + Omega_k| / 2 pi of the moving mass's largest force "
                              "harmonic: the frequency its force mostly has"),
     "felt_freq_mss": ("Hz", "|psi' + Omega_k| / 2 pi of the MSS's largest force harmonic"),
-    "joint_step": ("m", "relative transverse displacement across a joint under the wave"),
+    "joint_step": ("m", "relative transverse displacement across a joint under the wave "
+                        "(0 where it vanishes: at theta_s = 90 deg)"),
     "joint_kink": ("rad", "relative rotation across a joint under the wave"),
     "dN_force_ratio_mean": ("-", "force_ratio_mean at N minus at the check's lower N"),
     "dN_force_ratio_rms": ("-", "force_ratio_rms at N minus at the lower N"),
@@ -167,25 +174,21 @@ def quantity_names() -> dict[str, tuple[str, str]]:
 
 
 def _ratio(a: float, b: float) -> float:
-    """a / b, NaN where the plane is not excited (b = 0: theta_s = 0 out-of-plane)."""
+    """a / b, NaN where b = 0 (a quantity that vanished)."""
     return float(a / b) if b != 0 else math.nan
+
+
+#: the comparisons of :func:`comparisons`, in the order of PLANE_QUANTITIES
+COMPARISONS = ("force_ratio_mean", "force_ratio_rms", "force_ratio_max", "disp_ratio_mean",
+               "disp_fraction_mass_higher", "force_variation_ratio", "disp_variation_ratio")
 
 
 def comparisons(r: PlaneResult) -> dict[str, float]:
     """The paper's comparisons of the two vehicle models in one plane (floats; NaN
-    where the wave does not excite the plane, as out-of-plane at theta_s = 0)."""
-    fm = np.abs(r.models["mass"].force)
-    fs = np.abs(r.models["mss"].force)
-    wm = np.abs(r.models["mass"].displacement)
-    ws = np.abs(r.models["mss"].displacement)
-    excited = bool(ws.max() > 0)
-    return {"force_ratio_mean": _ratio(fm.mean(), fs.mean()),
-            "force_ratio_rms": _ratio(np.sqrt(np.mean(fm**2)), np.sqrt(np.mean(fs**2))),
-            "force_ratio_max": _ratio(fm.max(), fs.max()),
-            "disp_ratio_mean": _ratio(wm.mean(), ws.mean()),
-            "disp_fraction_mass_higher": float(np.mean(wm > ws)) if excited else math.nan,
-            "force_variation_ratio": _ratio(np.ptp(fm), np.ptp(fs)),
-            "disp_variation_ratio": _ratio(np.ptp(wm), np.ptp(ws))}
+    where the wave does not excite the plane, as out-of-plane at theta_s = 0), from
+    :func:`pviaduct_lite.studies.example.model_comparison`."""
+    c = model_comparison(r)
+    return {k: c[k] for k in COMPARISONS}
 
 
 def dominant_frequency(it) -> float:
@@ -203,6 +206,17 @@ def _largest(a: NDArray | None) -> float:
     return float(np.max(np.abs(a)))
 
 
+def joint_motion(ex: Example, plane: str, i: int) -> float:
+    """|A_1 - B_0| of the cell's dof ``i`` in ``plane`` (m or rad): the joint's relative
+    motion under the wave, exactly 0 where it vanishes against the motion of the two
+    ends it is the difference of (:func:`~pviaduct_lite.studies.contact.vanishes`: the
+    step at theta_s = 90 deg)."""
+    cr = ex.planes[plane].cell_response
+    rel = float(abs(ex.joint[plane][i]))
+    ends = max(abs(cr.node("A")[i]), abs(cr.node("B")[i]))
+    return 0.0 if vanishes(rel, ends) else rel
+
+
 def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = None
                      ) -> dict[str, float]:
     """The quantities of :func:`quantity_names` from a run (``run_example`` with the
@@ -212,6 +226,7 @@ def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = No
     for plane in PLANES:
         r = ex.planes[plane]
         q = comparisons(r)
+        excited = plane_excited(r)
         q["force_mean_mass"] = float(np.mean(np.abs(r.models["mass"].force)))
         q["force_mean_mss"] = float(np.mean(np.abs(r.models["mss"].force)))
         q["accel_max_mass"] = _largest(r.models["mass"].acceleration)
@@ -220,8 +235,14 @@ def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = No
         for m in ("mass", "mss"):
             q[f"felt_freq_{m}"] = dominant_frequency(r.models[m].interaction)
         names = DOF_NAMES[plane]
-        q["joint_step"] = float(abs(ex.joint[plane][names.index(TRANSVERSE[plane])]))
-        q["joint_kink"] = float(abs(ex.joint[plane][names.index(PLANES[plane].beam.phi)]))
+        for n, dof in (("joint_step", TRANSVERSE[plane]),
+                       ("joint_kink", PLANES[plane].beam.phi)):
+            q[n] = joint_motion(ex, plane, names.index(dof)) if excited else 0.0
+        if not excited:
+            for n in ("force_mean_mass", "force_mean_mss", "accel_max_mass",
+                      "accel_max_mss", "accel_max_seismic"):
+                q[n] = 0.0
+            q["felt_freq_mass"] = q["felt_freq_mss"] = math.nan
         for n in ("force_ratio_mean", "force_ratio_rms", "force_ratio_max",
                   "disp_fraction_mass_higher", "force_variation_ratio"):
             q[f"dN_{n}"] = (q[n] - check[plane][n]) if check is not None else math.nan
@@ -232,13 +253,52 @@ def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = No
     if not r.weight:
         raise ValueError("the run has no weight family (include_weight=True)")
     for m in ("mass", "mss"):
-        loss = ContactLoss(model=m, x=r.x, f_weight=np.real(r.weight[m].force),
-                           f_seismic=r.models[m].force, Gamma_a=ex.params.Gamma_a,
-                           Q=static_wheel_load(ex.params, m))
+        loss = ContactLoss.from_plane(r, ex.params, m)
         out[f"unloading_{m}"] = loss.unloading()
         out[f"gamma_star_{m}"] = loss.gamma_star
         out[f"gamma_limit_{m}"] = loss.gamma_at(UNLOADING_LIMIT)
     return out
+
+
+@dataclass(frozen=True)
+class Reach:
+    """Where over a map a check reaches its limit: the wave amplitude per point (m;
+    inf where the quantity vanishes, so no amplitude reaches the limit; NaN where the
+    point has no value), the smallest and the median of the finite ones (m; NaN if
+    none), and how many points reach it and how many never do."""
+
+    amplitudes: NDArray
+    smallest: float
+    median: float
+    reached: int
+    never: int
+
+
+def reached_from(values, limit: float | None, Gamma_a: float) -> Reach:
+    """The wave amplitudes at which a check reaches ``limit`` over a map (:class:`Reach`).
+
+    ``values`` is the check's quantity at the points (the map's own amplitude
+    ``Gamma_a``, m): a seismic quantity is proportional to the amplitude, so the limit
+    is reached at Gamma_a limit / value; where the quantity vanishes (stored as an
+    exact 0 by :func:`claim_quantities`, e.g. the joint step at theta_s = 90 deg) it
+    is never reached (inf) and left out of the smallest and the median.  With
+    ``limit=None`` the values are the amplitudes themselves (``gamma_limit_*``: the
+    unloading is not proportional to Gamma_a, the weight's part stays).
+    """
+    v = np.asarray(values, float)
+    if limit is None:
+        g = v.copy()
+    else:
+        if not (limit > 0 and math.isfinite(limit)):
+            raise ValueError(f"limit = {limit} must be finite and > 0")
+        g = np.full(v.shape, np.inf)
+        np.divide(Gamma_a * limit, np.abs(v), out=g, where=v != 0)
+        g[np.isnan(v)] = np.nan
+    finite = g[np.isfinite(g)]
+    return Reach(amplitudes=g,
+                 smallest=float(finite.min()) if finite.size else math.nan,
+                 median=float(np.median(finite)) if finite.size else math.nan,
+                 reached=int(finite.size), never=int(np.count_nonzero(np.isinf(g))))
 
 
 def harmonic_check(ex: Example, n_check: int) -> dict[str, dict[str, float]]:

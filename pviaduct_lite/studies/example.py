@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from ..periodic.cell import build_cell
 from ..periodic.coupling import PlaneResult, vehicle_response
+from .contact import plane_excited
 from ..files.jsonio import complex_pair, complex_pairs
 from ..model.parameters import Parameters
 from ..model.planes import DOF_NAMES, PLANES
@@ -74,6 +75,61 @@ def relative_variation(a: NDArray) -> float:
     return float((m.max() - m.min()) / m.mean())
 
 
+def model_comparison(r: PlaneResult) -> dict[str, float]:
+    """The moving mass against the MSS in one plane (floats): the ratios mass / MSS of
+    the mean, rms and largest modulus of the force over the span and of the mean
+    displacement under the vehicle, the smallest pointwise force ratio, the fraction of
+    positions where the mass's displacement is the larger, and how much |f| and |w|
+    change along the span (max - min: per model, relative to the mean, and the ratio
+    mass / MSS).  The one implementation of these comparisons (the findings below and
+    the claim map's :func:`pviaduct_lite.studies.claims.comparisons`).
+
+    Where the wave does not excite the plane
+    (:func:`~pviaduct_lite.studies.contact.plane_excited`: out-of-plane at theta_s = 0
+    or 180 deg) every response is zero or round-off of it: the ratios and fractions
+    are NaN and the variations exactly 0.
+    """
+    fm = np.abs(r.models["mass"].force)
+    fs = np.abs(r.models["mss"].force)
+    wm = np.abs(r.models["mass"].displacement)
+    ws = np.abs(r.models["mss"].displacement)
+    ratios = ("force_ratio_mean", "force_ratio_rms", "force_ratio_max",
+              "force_ratio_pointwise_min", "disp_ratio_mean", "disp_fraction_mass_higher",
+              "force_variation_ratio", "disp_variation_ratio",
+              "force_relative_variation_mass", "force_relative_variation_mss",
+              "disp_relative_variation_mass", "disp_relative_variation_mss")
+    if not plane_excited(r):
+        out = {k: float("nan") for k in ratios}
+        out.update({f"{q}_variation_{m}": 0.0 for q in ("force", "disp")
+                    for m in ("mass", "mss")})
+        return out
+    return {"force_ratio_mean": float(fm.mean() / fs.mean()),
+            "force_ratio_rms": float(np.sqrt(np.mean(fm**2)) / np.sqrt(np.mean(fs**2))),
+            "force_ratio_max": float(fm.max() / fs.max()),
+            "force_ratio_pointwise_min": float((fm / fs).min()),
+            "disp_ratio_mean": float(wm.mean() / ws.mean()),
+            "disp_fraction_mass_higher": float(np.mean(wm > ws)),
+            "force_variation_ratio": float(np.ptp(fm) / np.ptp(fs)),
+            "disp_variation_ratio": float(np.ptp(wm) / np.ptp(ws)),
+            "force_variation_mass": variation(fm),
+            "force_variation_mss": variation(fs),
+            "force_relative_variation_mass": relative_variation(fm),
+            "force_relative_variation_mss": relative_variation(fs),
+            "disp_variation_mass": variation(wm),
+            "disp_variation_mss": variation(ws),
+            "disp_relative_variation_mass": relative_variation(wm),
+            "disp_relative_variation_mss": relative_variation(ws)}
+
+
+#: the comparisons that :func:`findings` reports, in its order
+FINDING_QUANTITIES = (
+    "force_ratio_mean", "force_ratio_max", "force_ratio_pointwise_min",
+    "force_variation_mass", "force_variation_mss", "force_relative_variation_mass",
+    "force_relative_variation_mss", "disp_ratio_mean", "disp_fraction_mass_higher",
+    "disp_variation_mass", "disp_variation_mss", "disp_relative_variation_mass",
+    "disp_relative_variation_mss")
+
+
 def findings(ex: Example) -> dict:
     """The paper's findings as numbers, each with a verdict.
 
@@ -85,25 +141,8 @@ def findings(ex: Example) -> dict:
     """
     out: dict = {}
     for plane in ("in", "out"):
-        r = ex.planes[plane]
-        fm, fs = r.models["mass"].force, r.models["mss"].force
-        wm, ws = r.models["mass"].displacement, r.models["mss"].displacement
-        ratio = np.abs(fm) / np.abs(fs)
-        out[plane] = {
-            "force_ratio_mean": float(np.mean(np.abs(fm)) / np.mean(np.abs(fs))),
-            "force_ratio_max": float(np.max(np.abs(fm)) / np.max(np.abs(fs))),
-            "force_ratio_pointwise_min": float(ratio.min()),
-            "force_variation_mass": variation(fm),
-            "force_variation_mss": variation(fs),
-            "force_relative_variation_mass": relative_variation(fm),
-            "force_relative_variation_mss": relative_variation(fs),
-            "disp_ratio_mean": float(np.mean(np.abs(wm)) / np.mean(np.abs(ws))),
-            "disp_fraction_mass_higher": float(np.mean(np.abs(wm) > np.abs(ws))),
-            "disp_variation_mass": variation(wm),
-            "disp_variation_mss": variation(ws),
-            "disp_relative_variation_mass": relative_variation(wm),
-            "disp_relative_variation_mss": relative_variation(ws),
-        }
+        c = model_comparison(ex.planes[plane])
+        out[plane] = {k: c[k] for k in FINDING_QUANTITIES}
         o = out[plane]
         o["holds_force_larger"] = bool(o["force_ratio_mean"] > 1 and o["force_ratio_max"] > 1)
         o["holds_force_varies_more"] = bool(o["force_variation_mass"] > o["force_variation_mss"])
