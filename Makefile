@@ -61,7 +61,9 @@ browser:
 #  1. unit tests (tests/), among them the check that each smoke copy in
 #     tests/notebook_outputs is today's chapter with its small parameters
 #  2. nbval: the committed smoke runs (tests/notebook_outputs) re-executed, the outputs
-#     of the cells tagged nbval-check-output compared (sanitized: tests/nbval_sanitize.cfg)
+#     of the cells tagged nbval-check-output compared (sanitized: tests/nbval_sanitize.cfg);
+#     every float input moved by 1e-12 (PVIADUCT_PERTURB, pviaduct_lite/model/parameters.py)
+#     against the unperturbed references, so a printed value made of round-off fails here
 #  3. the book at the paper's size (strict: any notebook error or warning fails), built
 #     beside 1 and 2 (two cores: the book's kernels and the tests run side by side);
 #     its log is printed when it ends (_build/book.log); BLAS and OpenMP run one thread
@@ -74,7 +76,7 @@ test: $(STAMP) browser
 	status=0; mkdir -p _build; rm -f _build/book.rc; \
 	( $(MAKE) --no-print-directory book > _build/book.log 2>&1; echo $$? > _build/book.rc ) & book=$$!; \
 	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests --ignore=tests/test_browser.py || status=1; \
-	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider --nbval-lax \
+	PVIADUCT_PERTURB=1e-12 MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider --nbval-lax \
 	  --nbval-sanitize-with tests/nbval_sanitize.cfg tests/notebook_outputs || status=1; \
 	wait $$book; echo "---- the book (make book) ----"; cat _build/book.log; \
 	[ "$$(cat _build/book.rc 2>/dev/null)" = 0 ] || { echo "make book failed"; status=1; }; \

@@ -14,27 +14,26 @@ Traceback (most recent call last):
 ...
 pviaduct_lite.model.parameters.ParameterError: beta = 1.5 is outside the allowed range 0 < beta <= 1 (Cole-Cole ratio E_0/E_inf)
 
-Verification hook: ``PVIADUCT_PERTURB``
----------------------------------------
-If the environment variable ``PVIADUCT_PERTURB`` holds a relative size delta
-(e.g. ``1e-12``), every construction of :class:`Parameters` multiplies each finite,
-non-zero float field by (1 + delta s_i), s_i = +-1 a fixed sign per field (the parity
-of the CRC-32 of its name: deterministic, and opposite for the left and the right
-bearing's springs, so the mirror symmetry of the cell is broken at the level delta),
-flipped where the perturbed value would leave the field's allowed range.  Integers,
-booleans, zeros, infinities and a value on a closed end of its range (alpha = 1 or
-beta = 1, theta_s = +-180: model switches, not measured digits) are left exact.
-:meth:`Parameters.replace` perturbs only the fields it changes (the others are already
-perturbed); a value passed to :meth:`Parameters.from_mapping` is perturbed as given.
+**Verification hook** ``PVIADUCT_PERTURB``.  If this environment variable holds a
+relative size delta (e.g. ``1e-12``), every construction of :class:`Parameters`
+multiplies each finite, non-zero float field by (1 + delta s_i), s_i = +-1 a fixed sign
+per field (the parity of the CRC-32 of its name: deterministic, and opposite for the
+left and the right bearing's springs, so the mirror symmetry of the cell is broken at
+the level delta), flipped where the perturbed value would leave the field's allowed
+range.  Integers, booleans, zeros, infinities and a value on a closed end of its range
+(alpha = 1, the Zener solid the time domain requires exactly; beta = 1, an elastic
+material; theta_s = +-180) are left exact.  :meth:`Parameters.replace` perturbs only the fields it changes (the others are
+perturbed already); a value passed to :meth:`Parameters.from_mapping` is perturbed as
+given.
 
 It is not a model input: it shows which outputs depend on round-off.  A result that
-is a property of the model changes by about delta (times its condition number) and
+is a property of the model changes by about delta times its condition number and
 prints the same to the digits a page shows; a result made of round-off (a ratio of two
-quantities that vanish, a statistic over them) changes at its leading digit.  The
-environment reaches notebook kernels and the worker processes of a Dask
-``LocalCluster``, so ``PVIADUCT_PERTURB=1e-12`` in front of nbval re-runs the book's
-smoke copies perturbed against their unperturbed outputs (``make test``).  Unset, empty
-or ``0``: no perturbation.
+quantities that vanish, a statistic over them, digits below a solve's round-off)
+changes at a printed digit.  The environment reaches notebook kernels and the worker
+processes of a Dask ``LocalCluster``, so ``PVIADUCT_PERTURB=1e-12`` in front of nbval
+re-runs the book's smoke copies perturbed against their unperturbed outputs
+(``make test``).  Unset, empty or ``0``: no perturbation.
 """
 
 from __future__ import annotations
@@ -74,7 +73,7 @@ _RULES: dict[str, tuple[Any, str]] = {
     "int_freq": (lambda x: x >= 3 and x % 2 == 1, "odd integer {n} >= 3"),
     "bool": (lambda x: True, "true or false"),
 }
-# the closed ends of a rule's range: exact model switches, never perturbed
+# the closed ends of a rule's range (alpha = 1, beta = 1: model switches): never perturbed
 _EXACT: dict[str, tuple[float, ...]] = {"unit_interval": (1.0,), "azimuth": (-180.0, 180.0)}
 
 #: the environment variable of the verification hook (module docstring)
