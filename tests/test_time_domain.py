@@ -10,12 +10,13 @@ from pviaduct_lite.periodic.seismic import seismic_response
 from pviaduct_lite.model.material import cole_cole_modulus
 from pviaduct_lite.references.limits import decoupled_spans, support_ratio
 from pviaduct_lite.references.moving_force import moving_force
-from pviaduct_lite.time_domain import (CHECK_DEFAULTS, Column,
-                                       compare_with_periodic,
-                                       finite_viaduct, harmonic_response,
-                                       newmark_history, newmark_sdof,
-                                       newmark_update, ramp,
-                                       simulate, zener_stress)
+from pviaduct_lite.time_domain.comparison import (CHECK_DEFAULTS,
+                                                  compare_with_periodic)
+from pviaduct_lite.time_domain.driver import Column, simulate
+from pviaduct_lite.time_domain.integrator import (newmark_history, newmark_sdof,
+                                                  newmark_update, ramp,
+                                                  zener_stress)
+from pviaduct_lite.time_domain.viaduct import finite_viaduct, harmonic_response
 
 # the check's material, damper and contact: a Zener solid (Cole-Cole alpha = 1) whose
 # loss peaks near 1 Hz, so that the ramp's transients die within a few seconds

@@ -117,7 +117,8 @@ def run_time_domain_child(what: str, n_spans: int) -> None:
     import resource
 
     from ..periodic.coupling import vehicle_response
-    from ..time_domain import CHECK_DEFAULTS, coupled_columns, simulate
+    from ..time_domain.comparison import CHECK_DEFAULTS, coupled_columns
+    from ..time_domain.driver import simulate
 
     p = Parameters.paper().replace(**CHECK_DEFAULTS)
     t_enter = 2.0

@@ -66,7 +66,7 @@ def cmd_example(args: argparse.Namespace) -> dict:
 
 
 def cmd_timedomain(args: argparse.Namespace) -> dict:
-    from ..time_domain import CHECK_DEFAULTS, compare_with_periodic
+    from ..time_domain.comparison import CHECK_DEFAULTS, compare_with_periodic
 
     p = Parameters.paper().replace(**CHECK_DEFAULTS).with_strings(args.param or [])
     if args.spans < 5:

@@ -20,7 +20,7 @@ and the contact opens (Delta Q / Q >= 1) from the amplitude
 
 or at any amplitude if the weight alone makes f_W > 0 somewhere (the vehicle bouncing
 off the joint steps).  Past Gamma_a* the linear model is no longer the physical one:
-:func:`pviaduct_lite.time_domain.simulate` with ``contact='unilateral'`` lets the wheel
+:func:`pviaduct_lite.time_domain.driver.simulate` with ``contact='unilateral'`` lets the wheel
 leave the beam.  Where the seismic force vanishes (|f_S(x)| round-off, or the whole
 family when the wave does not excite the plane) no amplitude reaches the contact limit
 there: the ratio is inf, never a NaN or a ratio of round-off (:func:`vanishes`).  SI units.

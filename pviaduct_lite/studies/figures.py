@@ -180,7 +180,7 @@ def comparison_panels(runs: dict[str, Sequence[tuple[str, Any, str, dict[str, An
     """The time domain against the periodic method in the six-panel layout.
 
     ``runs[plane]`` lists (label, Comparison, side, plot kwargs) with side 'td' or
-    'periodic' (:class:`~pviaduct_lite.time_domain.Comparison`); the last compared
+    'periodic' (:class:`~pviaduct_lite.time_domain.comparison.Comparison`); the last compared
     span of each is drawn over the span, for ``model`` ('mass' or 'mss') and ``what``
     ('force', MN, or 'contact', the displacement under the vehicle, mm).
     """
