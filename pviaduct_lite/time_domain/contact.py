@@ -94,7 +94,7 @@ class Crossing:
                  loads: NDArray, unilateral: bool, kick: float, v: float) -> None:
         self.step, self.veh, self.track = step, vehicles, track
         self.loads, self.unilateral, self.kick, self.v = loads, unilateral, kick, v
-        n, ncol = len(track.on), step.ncol
+        n, ncol = len(track.on), len(loads)
         self.force = np.zeros((n, ncol))
         self.contact = np.zeros((n, ncol))
         self.wheel = np.full((n, ncol), np.nan)
@@ -105,22 +105,24 @@ class Crossing:
         self._du = np.zeros((step.n_free, ncol))
 
     def solve(self, k: int, r: NDArray) -> NDArray:
-        """The structure's displacement increment of step k (the vehicle on the
-        viaduct) from the known load r (:meth:`~.integrator.NewmarkZener.load`); steps
-        the vehicles and records the step."""
+        """The structure's correction d of step k (the vehicle on the viaduct) from
+        the known load r (:meth:`~.integrator.NewmarkZener.load`); steps the vehicles
+        and records the step."""
         tr, veh, st = self.track, self.veh, self.step
         rows, w = tr.rows[k], tr.w[k]
         if not tr.on[k - 1]:
             self._enter(rows, w, tr.dw[k])
-        veh.condense(tr.rate[k])
-        veh.predict()
+        if len(veh):
+            veh.condense(tr.rate[k])
+            veh.predict()
         B = self._B
         B[:, :-1] = r
         B[:, -1] = 0.0
         B[rows, -1] = w
         X = st.solve(B)
-        sol = (X[:, :-1], X[:, -1], w @ st.u[rows], rows, w)
-        du, nu, z1 = self._combine(*sol)
+        Y, wv = X[:, :-1], X[:, -1]
+        sums = (w @ Y[rows], w @ wv[rows], w @ st.predicted(rows))   # n.y, n.w, nu*
+        coef, nu, z1 = self._combine(*sums)
         if self.unilateral and len(veh):
             # a spring that would pull lets go; a wheel in flight that would
             # penetrate lands (the switch is resolved within the step)
@@ -129,14 +131,17 @@ class Crossing:
             flip = np.where(on, gap > 0, gap < 0)
             if flip.any():
                 self.engaged[veh.columns] = on ^ flip
-                du, nu, z1 = self._combine(*sol)
+                coef, nu, z1 = self._combine(*sums)
         if len(veh):
             veh.advance(z1)
             on = self.engaged[veh.columns]
             self.force[k, veh.columns] = veh.forces(nu[veh.columns], on)
             self.wheel[k, veh.columns] = veh.z[veh.contact]
         self.contact[k] = nu
-        return du
+        F = self._F                                # d = y + coef w, Y's layout
+        np.multiply(wv[:, None], coef[None, :], out=F)
+        F += Y
+        return c_ordered(F, self._du)
 
     def _enter(self, rows: NDArray, w: NDArray, dw: NDArray) -> None:
         """Entry: each body starts on the beam in static equilibrium, moving with it."""
@@ -148,29 +153,26 @@ class Crossing:
         if len(veh):
             veh.enter(w0[veh.columns], wd0[veh.columns], self.kick)
 
-    def _combine(self, Y: NDArray, wv: NDArray, nu0: NDArray, rows: NDArray, w: NDArray
+    def _combine(self, nY: NDArray, nw: float, nu0: NDArray
                  ) -> tuple[NDArray, NDArray, NDArray]:
-        """Sherman-Morrison for the engaged vehicles, from Y = S^{-1} r, wv = S^{-1} n
-        and the old beam displacement nu0 under the vehicles: the structure's
-        increment du, the new beam displacement under the vehicles and the vehicles'
-        new dofs.  A vehicle on its spring loads the beam with pull - kappa nu
-        (:mod:`.vehicle`): (S + kappa n n^T) du = r + (pull - kappa nu0) n."""
+        """Sherman-Morrison for the engaged vehicles from n.Y (Y = S^{-1} r), n.w
+        (w = S^{-1} n) and the predicted beam displacement nu0 under the vehicles (the
+        structure's u_0 + dt^2/4 g_0): the correction d = Y + coef w, the new beam
+        displacement under the vehicles and the vehicles' new dofs.  A vehicle on its
+        spring loads the beam with pull - kappa nu (:mod:`.vehicle`):
+        (S + kappa n n^T) d = r + (pull - kappa nu0) n."""
         veh = self.veh
         f, kap = self.loads.copy(), np.zeros(len(self.loads))
         if len(veh):
             on = self.engaged[veh.columns]
             kap[veh.columns] = np.where(on, veh.kappa, 0.0)
             f[veh.columns] = veh.pull(on) - kap[veh.columns] * nu0[veh.columns]
-        nw = w @ wv[rows]
-        ny = w @ Y[rows] + f * nw                 # n.y of y = S^{-1} (r + f n)
-        F = self._F                                # the same layout as Y
-        np.multiply(wv[:, None], (f - kap * ny / (1.0 + kap * nw))[None, :], out=F)
-        F += Y
-        du = c_ordered(F, self._du)
-        nu = nu0 + w @ du[rows]
+        ny = nY + f * nw                           # n.y of y = S^{-1} (r + f n)
+        coef = f - kap * ny / (1.0 + kap * nw)
+        nu = nu0 + nY + coef * nw                  # n.(u_0 + g_0/c_m + d)
         z1 = veh.positions(nu[veh.columns], self.engaged[veh.columns]) if len(veh) \
             else None
-        return du, nu, z1
+        return coef, nu, z1
 
     def joint(self, k: int, u1: NDArray) -> None:
         """The joint event at the end of step k (u1 the structure's new displacement)."""

@@ -186,7 +186,12 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     t_enter = k_enter * dt
     n_steps = int(math.ceil(t_end / dt))
     t = np.arange(n_steps + 1) * dt
-    step = NewmarkZener(vd, dt, len(columns), solver)
+    # columns with the same wave are the same run until the vehicles enter: one
+    # column of the step carries each such group until then (integrate)
+    waves = [(c.phase, c.seismic) for c in columns]
+    distinct = list(dict.fromkeys(waves))
+    shared = np.array([distinct.index(k) for k in waves])
+    step = NewmarkZener(vd, dt, len(distinct), solver)
     base = BaseMotion(trace, plane, np.array(vd.chain.piers, float) * p.L,
                       [c.phase for c in columns], [float(c.seismic) for c in columns],
                       t_ramp, t)
@@ -200,7 +205,7 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     probe_nodes = np.arange(p.n_beam + 1)
     probe_rows = step.rows(np.array([vd.beam_dof(probe_span, j, pl.transverse)
                                      for j in probe_nodes]))
-    probe = integrate(step, base, crossing, t, probe_rows)
+    probe = integrate(step, base, crossing, t, probe_rows, shared)
     if crossing is None:                          # no vehicle: nothing touches the beam
         force = np.zeros((n_steps + 1, len(columns)))
         hist = (force, force.copy(), np.full_like(force, np.nan), np.full(n_steps + 1, np.nan))
@@ -214,17 +219,29 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
 
 
 def integrate(step: NewmarkZener, base: BaseMotion, crossing: Crossing | None,
-              t: NDArray, probe_rows: NDArray) -> NDArray:
+              t: NDArray, probe_rows: NDArray, shared: NDArray) -> NDArray:
     """Step the structure (and the crossing, if any) over the times ``t`` from rest;
-    returns the displacements of the state rows ``probe_rows`` at every step."""
-    probe = np.zeros((len(t), len(probe_rows), step.ncol))
-    step.start(base.at(0)[0])
+    returns the displacements of the state rows ``probe_rows`` at every step.
+
+    ``shared[i]`` is the column of ``step`` that carries batch column i until the
+    crossing starts (the columns of one wave are one run until then, to the last bit);
+    there every column gets its own (:meth:`~.integrator.NewmarkZener.expand`).
+    """
+    ncol = len(shared)
+    probe = np.zeros((len(t), len(probe_rows), ncol))
     on = crossing.track.on if crossing is not None else np.zeros(len(t), bool)
     joint = crossing.track.joint if crossing is not None else on
+    k_on = int(np.argmax(on)) if on.any() else len(t)
+    base.select([int(np.flatnonzero(shared == j)[0]) for j in range(step.ncol)])
+    step.start(base.at(0)[0])
     for k in range(1, len(t)):
+        if k == k_on:
+            step.expand(shared)
+            base.select(None)
+            shared = np.arange(ncol)
         r = step.load(*base.at(k))
         step.advance(crossing.solve(k, r) if on[k] else step.increment(r))
         if joint[k]:
             crossing.joint(k, step.u)
-        probe[k] = step.u[probe_rows]
+        probe[k] = step.u[probe_rows][:, shared]
     return probe

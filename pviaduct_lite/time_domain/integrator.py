@@ -112,27 +112,41 @@ class BaseMotion:
     """The pier bases of every column: Re(G e^{i(omega t + phi)}) times :func:`ramp`.
 
     ``G`` are the base amplitudes of the trace at the piers (3 per pier, the bases'
-    order), ``phases`` phi (rad) and ``shaken`` (1 or 0) one per column; ``t`` the
-    step times (s), whose ramp and phase factors are computed once.
+    order), ``phases`` phi (rad) and ``shaken`` (1 or 0) one per column, ``t`` the
+    step times (s); :meth:`at` gives the bases of a step, computed for
+    :data:`CHUNK` steps at a time.
     """
+
+    #: steps computed together
+    CHUNK = 128
 
     def __init__(self, trace: SeismicTrace, plane: str, x_piers: NDArray,
                  phases: NDArray, shaken: NDArray, t_ramp: float, t: NDArray) -> None:
-        self.G = trace.base_at(plane, x_piers).reshape(-1)[:, None]
+        self.G = trace.base_at(plane, x_piers).reshape(-1)[None, :, None]
         self.omega, self.t_ramp = trace.omega, t_ramp
-        phases = np.asarray(phases, float)
         self._r = np.stack(ramp(t, t_ramp), axis=-1)
         self._e = np.asarray(shaken, float) * np.exp(
-            1j * (trace.omega * np.asarray(t)[:, None] + phases))
+            1j * (trace.omega * np.asarray(t)[:, None] + np.asarray(phases, float)))
+        self.select(None)
+
+    def select(self, columns: NDArray | None) -> None:
+        """Give the bases of these columns only (None: all)."""
+        self._cols = slice(None) if columns is None else np.asarray(columns)
+        self._chunk = -1
 
     def at(self, k: int) -> tuple[NDArray, NDArray]:
         """Displacement and acceleration of the bases at step k, shape (3 n_piers,
         columns)."""
-        r, dr, d2r = self._r[k]
-        w = self.omega
-        e = self.G * self._e[k]
-        g, dg = e.real, -w * e.imag
-        return r * g, d2r * g + 2 * dr * dg + r * (-w**2 * g)
+        c, i = divmod(k, self.CHUNK)
+        if c != self._chunk:
+            ks = slice(c * self.CHUNK, (c + 1) * self.CHUNK)
+            r, dr, d2r = (x[:, None, None] for x in self._r[ks].T)
+            w = self.omega
+            e = self.G * self._e[ks][:, self._cols][:, None, :]
+            g, dg = e.real, -w * e.imag
+            self._ub, self._ab = r * g, d2r * g + 2 * dr * dg + r * (-w**2 * g)
+            self._chunk = c
+        return self._ub[i], self._ab[i]
 
 
 # ------------------------------------------------------------------ the step
@@ -163,19 +177,27 @@ class NewmarkZener:
     dofs in the solver's numbering (``free``: the band numbering for
     ``solver='banded'``, the assembly's for ``'splu'``): ``u``, ``a`` and
     g = 4/dt v + a (v = (g - a) dt/4 is not kept), and the bases' ``ub``.  A step is
-    :meth:`load`, a solve of S du = r + (the vehicles' forces) with :meth:`solve`,
-    and :meth:`advance` to u_1 = u_0 + du.
+    :meth:`load`, a solve of S d = r + (the vehicles' forces) with :meth:`solve` and
+    :meth:`advance` to u_1 = u_0 + dt^2/4 g_0 + d.
 
-    The step is written for the increment: with S = c_m M + c_d C + K',
-    S du = M g_0 + C v_0 + c K_inf e_0 - K' u_0 - (base terms) is the same equation
-    as S u_1 = M (4/dt^2 u_0 + g_0) + ..., but the solve's relative round-off (~1e-12
-    here) falls on du rather than on u, and the residual -K' u_0 takes back what a
-    previous step left out of equilibrium: the histories do not drift with the
-    round-off of the factorization (~1e-9 of their largest value over a crossing in
-    the total form, ~1e-10 in this one).  The internal variables enter only as
-    e = A xi + B u, the part of the new Zener force c K_inf (A xi_0 + B (u_0 + u_1))
-    known before the step (xi_1 = e_0 + B u_1, so e_1 = A e_0 + (1 + A) B u_1), and on
-    the free dofs only as q = c e - s u (K' = K_s + s K_inf).
+    The step is Newmark's S u_1 = M (4/dt^2 u_0 + g_0) + C (2/dt u_0 + v_0) +
+    c K_inf e_0 - (base terms), S = c_m M + c_d C + K' (c_m = 4/dt^2, c_d = 2/dt),
+    written for the correction d to the predictor u_0 + g_0/c_m: with
+    M = (S - c_d C - K')/c_m,
+
+        S d = K_inf,f (c e_0 - s (u_0 + g_0/c_m)) - K_s (u_0 + g_0/c_m)
+              - dt/4 C (g_0 + a_0) - (base terms),
+
+    the same equation in exact arithmetic.  Two things follow: the load needs no
+    product with the mass matrix (half the work of forming it), and the solve's
+    relative round-off (~1e-12 here) falls on the small d rather than on u, while the
+    residual of K' takes back what a previous step left out of equilibrium (in the
+    form for u_1 the histories drift with the round-off of the factorization, ~1e-9
+    of their largest value over a crossing; here ~1e-10).  The internal variables
+    enter only as e = A xi + B u, the part of the new Zener force
+    c K_inf (A xi_0 + B (u_0 + u_1)) known before the step (xi_1 = e_0 + B u_1, so
+    e_1 = A e_0 + (1 + A) B u_1), and on the free dofs only as q = c e - s u
+    (K' = K_s + s K_inf).
     """
 
     def __init__(self, vd: FiniteViaduct, dt: float, ncol: int,
@@ -193,15 +215,16 @@ class NewmarkZener:
         pick = sp.csr_matrix((np.ones(n), (np.arange(n), order)), shape=(n, n))
         M, C, K_inf, K_s = ((pick @ X @ pick.T).tocsr()
                             for X in (vd.M, vd.C, vd.K_inf, vd.K_s))
-        self.c_m, self.c_v, self.c_d = 4.0 / dt**2, 4.0 / dt, 2.0 / dt
-        self.S = (self.c_m * M + self.c_d * C + (K_s + self.s * K_inf))[:nf, :nf].tocsr()
+        self.c_m, self.c_v = 4.0 / dt**2, 4.0 / dt
+        self.S = (self.c_m * M + 2.0 / dt * C + (K_s + self.s * K_inf))[:nf, :nf].tocsr()
         self.factor = factorize(self.S, solver)
         self.solver, self._mass, self.M_ff = solver, None, M[:nf, :nf].tocsr()
-        # r = (M + C/c_v) g - C/c_v a + K_inf,f k - K_s,f y - M_fb a_b with
-        # k = [q; c e_b - s u_b], y = [u; u_b]: one product with Z = [g; a; k; y; a_b]
-        Cv = C[:nf, :nf] / self.c_v
-        self.R = sp.hstack([M[:nf, :nf] + Cv, -Cv, K_inf[:nf], -K_s[:nf],
-                            -M[:nf, nf:]]).tocsr()
+        # r = -(K_s,ff/c_m + dt/4 C) g - dt/4 C a + K_inf,f k - K_s,f y - M_fb a_b,
+        # k = [q - s g/c_m; c e_b - s u_b], y = [u; u_b]: one product with the
+        # stacked Z = [g; a; k; y; a_b]
+        C4 = 0.25 * dt * C[:nf, :nf]
+        self.R = sp.hstack([-(K_s[:nf, :nf] / self.c_m + C4), -C4, K_inf[:nf],
+                            -K_s[:nf], -M[:nf, nf:]]).tocsr()
         # each row summed in the assembly's order of the dofs whatever the numbering,
         # so that r is the same to the last bit in both (only the solves differ)
         rank = np.empty(n, int)
@@ -210,25 +233,27 @@ class NewmarkZener:
         _sum_in_order(self.R, np.concatenate([rank[:nf], nf + rank[:nf], 2 * nf + rank,
                                               2 * nf + n + rank, 2 * nf + 2 * n + rank[nf:]]))
         self._sizes = (nf, nf, n, n, nb)
-        self._allocate(np.zeros((self.R.shape[1], ncol)), np.zeros((nb, ncol)))
+        self._allocate(np.zeros((self.R.shape[1], ncol)), np.zeros((nb, ncol)),
+                       np.zeros((nf, ncol)))
 
-    def _allocate(self, Z: NDArray, e_b: NDArray) -> None:
-        """The stacked state Z = [g; a; k; y; a_b] and its views, the bases' Zener
-        variables e_b, and the work arrays, for Z's columns."""
-        self.Z, self.e_b, self.ncol = Z, e_b, Z.shape[1]
+    def _allocate(self, Z: NDArray, e_b: NDArray, q: NDArray) -> None:
+        """The stacked state Z = [g; a; k; y; a_b] and its views, the Zener variables
+        (q, and e_b on the bases), and the work arrays, for Z's columns."""
+        self.Z, self.e_b, self.q, self.ncol = Z, e_b, q, Z.shape[1]
         cuts = np.cumsum((0,) + self._sizes)
         g, a, k, y, ab = (Z[cuts[i]:cuts[i + 1]] for i in range(5))
         nf = self.n_free
-        self.g, self.a, self._q, self._kb, self._ab = g, a, k[:nf], k[nf:], ab
+        self.g, self.a, self._kf, self._kb, self._ab = g, a, k[:nf], k[nf:], ab
         self.u, self.ub = y[:nf], y[nf:]
         self._t = np.zeros((nf, self.ncol))
-        self._du = np.zeros((nf, self.ncol))
+        self._t2 = np.zeros((nf, self.ncol))
+        self._d = np.zeros((nf, self.ncol))
 
     def expand(self, index: NDArray) -> None:
         """Continue with the columns ``index`` of the present ones (a column that
         shared its state with others until now gets a copy of its own)."""
-        self._allocate(np.ascontiguousarray(self.Z[:, index]),
-                       np.ascontiguousarray(self.e_b[:, index]))
+        self._allocate(*(np.ascontiguousarray(X[:, index])
+                         for X in (self.Z, self.e_b, self.q)))
 
     def start(self, ub: NDArray) -> None:
         """At rest on the free dofs with the bases at ``ub`` (t = 0): e = B u."""
@@ -243,14 +268,19 @@ class NewmarkZener:
         """v = (g - a) dt/4 at the state ``rows``."""
         return (self.g[rows] - self.a[rows]) / self.c_v
 
+    def predicted(self, rows: NDArray) -> NDArray:
+        """The predictor u_0 + dt^2/4 g_0 at the state ``rows`` (u_1 without d)."""
+        return self.u[rows] + self.g[rows] / self.c_m
+
     def load(self, ub: NDArray, ab: NDArray) -> NDArray:
-        """The known part r of the step's equation S du = r + f for the bases moving to
-        ``ub`` with acceleration ``ab`` at the new time (Newmark's history, the Zener
-        variables and the residual of the old state); shape (free dofs, columns).  The
-        bases are at ``ub`` from here on."""
+        """The known part r of the step's equation S d = r + f for the bases moving to
+        ``ub`` with acceleration ``ab`` at the new time; shape (free dofs, columns).
+        The bases are at ``ub`` from here on."""
         self.ub[...] = ub
         np.multiply(self.e_b, self.cz, out=self._kb)
         self._kb -= self.s * self.ub
+        np.multiply(self.g, self.s / self.c_m, out=self._kf)
+        np.subtract(self.q, self._kf, out=self._kf)
         self._ab[...] = ab
         return self.R @ self.Z
 
@@ -260,27 +290,27 @@ class NewmarkZener:
 
     def increment(self, r: NDArray) -> NDArray:
         """S^{-1} r as a C-ordered array (the layout of the state)."""
-        return c_ordered(self.factor.solve(r), self._du)
+        return c_ordered(self.factor.solve(r), self._d)
 
-    def advance(self, du: NDArray) -> None:
-        """Newmark's update by the increment du (free dofs, C-ordered; the bases were
-        moved by :meth:`load`): a_1 = 4/dt^2 du - g_0, v_1 = v_0 + dt/2 (a_0 + a_1), so
-        g_1 = g_0 + a_0 + 3 a_1; u_1 = u_0 + du; q_1 = A q_0 + A s u_0 + b u_1 with
-        b = c (1 + A) B - s; the bases' e_1 = A e_0 + (1 + A) B u_b."""
-        t, g, a, u, q, A = self._t, self.g, self.a, self.u, self._q, self.A
-        b = self.cz * (1.0 + A) * self.B - self.s
-        g += a                                      # g_0 + a_0
-        np.multiply(du, self.c_m, out=t)
-        a += t
-        a -= g                                      # a_1 = 4/dt^2 du - g_0
-        np.multiply(a, 3.0, out=t)
-        g += t
+    def advance(self, d: NDArray) -> None:
+        """Newmark's update by the correction d (free dofs, C-ordered; the bases were
+        moved by :meth:`load`): u_1 = u_0 + g_0/c_m + d, a_1 = 4/dt^2 (u_1 - u_0) - g_0
+        = c_m d, v_1 = v_0 + dt/2 (a_0 + a_1) so g_1 = g_0 + a_0 + 3 a_1;
+        q_1 = A q_0 + A s u_0 + b u_1 with b = c (1 + A) B - s; the bases'
+        e_1 = A e_0 + (1 + A) B u_b."""
+        t, t2, g, a, u, q, A = self._t, self._t2, self.g, self.a, self.u, self.q, self.A
+        np.multiply(g, 1.0 / self.c_m, out=t)
         q *= A
-        np.multiply(u, A * self.s + b, out=t)       # A s u_0 + b (u_0 + du)
-        q += t
-        np.multiply(du, b, out=t)
-        q += t
-        u += du
+        np.multiply(u, A * self.s, out=t2)
+        q += t2
+        u += t
+        u += d
+        np.multiply(u, self.cz * (1.0 + A) * self.B - self.s, out=t2)
+        q += t2
+        g += a
+        np.multiply(d, self.c_m, out=a)
+        np.multiply(a, 3.0, out=t2)
+        g += t2
         self.e_b *= A
         self.e_b += (1.0 + A) * self.B * self.ub
 
