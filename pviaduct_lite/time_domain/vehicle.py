@@ -28,7 +28,7 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
-from .integrator import newmark_history, newmark_update
+from .integrator import newmark_update
 
 #: the smallest number of time steps per period of the contact oscillation
 STEPS_PER_CONTACT_PERIOD = 20
@@ -116,6 +116,12 @@ class Vehicles:
         self.kappa = self.kc * (1.0 - self.kc * self.D_on[self.contact, self.contact])
         # D_on[:, 0] of each vehicle, dof by dof: the response to its contact
         self.d_contact = self.D_on[np.arange(len(self.owner)), self.contact[self.owner]]
+        # D^{-1} q on and off the beam from [z; z'; z''] in one product: q = M (c_m z +
+        # 4/dt z' + z'') + C (c_d z + z') + W (newmark_history)
+        H = np.hstack([self.c_m * self.M + self.c_d * self.C,
+                       4.0 / self.dt * self.M + self.C, self.M])
+        self._P = np.vstack([self.D_on @ H, self.D_free @ H])
+        self._PW = np.concatenate([self.D_on @ self.W, self.D_free @ self.W])
 
     def enter(self, w0: NDArray, wd0: NDArray, kick: float) -> None:
         """Each body on the beam (displacement w0, velocity wd0 under it, one per
@@ -128,9 +134,8 @@ class Vehicles:
 
     def predict(self) -> None:
         """The old state's share q of the step, and D^{-1} q on and off the beam."""
-        zm, zc = newmark_history(self.z, self.zd, self.zdd, self.dt)
-        q = self.M @ zm + self.C @ zc + self.W
-        self.q_on, self.q_free = self.D_on @ q, self.D_free @ q
+        Dq = self._P @ np.concatenate([self.z, self.zd, self.zdd]) + self._PW
+        self.q_on, self.q_free = Dq[:len(self.owner)], Dq[len(self.owner):]
 
     def pull(self, engaged: NDArray) -> NDArray:
         """k_c (D^{-1} q)_0 of each vehicle on its spring (0 in flight): the force its
