@@ -12,9 +12,13 @@ Measures, on this machine:
 3. the speed-up of the vectorised unit-load computation over the straightforward
    method (one sparse solve per frequency and per harmonic), both run in the same
    process on the same reduced frequency grid, and their agreement;
-4. the time-domain check (:mod:`pviaduct_lite.time_domain`, 25 spans, both vehicles,
+4. the time-domain check (:mod:`pviaduct_lite.time_domain`, 13 spans, both vehicles,
    cosine and sine runs) against the periodic method for the same result, each in a
-   fresh process: wall time, peak memory, ratio.
+   fresh process: wall time, peak memory, ratio; and the time step side by side in one
+   fresh process (:mod:`pviaduct_lite.time_domain.benchmark`): ms per step of the banded Cholesky, of
+   SuperLU (``solver='splu'``) and of the step before the sub-package (from the git
+   history), their ratios and the largest difference of the histories
+   (``bench_output/bench_time_domain.png``).
 5. the sweep engine (:mod:`pviaduct_lite.studies.sweep`) at the converged setting: one point
    in a fresh process, points per second with 1 and 2 LocalCluster workers, the
    cluster start, the cache-hit cost of a rerun and each worker's peak memory
@@ -112,8 +116,9 @@ def example_cost() -> dict:
 def run_time_domain_child(what: str, n_spans: int) -> None:
     """One side of chapter 8's in-plane check, both vehicles (child process):
     ``what`` = 'time' (the finite viaduct, cosine and sine runs at 4 and 8 steps per
-    sample, whose extrapolation chapter 8 compares) or 'periodic' (window eps = 0.05/s,
-    integrated path)."""
+    sample, whose extrapolation chapter 8 compares), 'periodic' (window eps = 0.05/s,
+    integrated path) or 'step' (the time step side by side,
+    :func:`~pviaduct_lite.time_domain.benchmark.step_comparison`)."""
     import resource
 
     from ..periodic.coupling import vehicle_response
@@ -123,6 +128,11 @@ def run_time_domain_child(what: str, n_spans: int) -> None:
     p = Parameters.paper().replace(**CHECK_DEFAULTS)
     t_enter = 2.0
     t0 = time.perf_counter()
+    if what == "step":
+        from ..time_domain.benchmark import step_comparison
+
+        print(json.dumps(step_comparison(n_spans)))
+        return
     if what == "time":
         for spp in (4, 8):
             simulate(p, "in", n_spans, coupled_columns(),
@@ -138,12 +148,13 @@ def run_time_domain_child(what: str, n_spans: int) -> None:
 def time_domain_cost(n_spans: int = 13) -> dict:
     """The time-domain check against the periodic method for the same result (both
     vehicles, in-plane, every span's 60 samples), each in a fresh process: wall time,
-    peak memory and their ratio."""
+    peak memory and their ratio; and the time step's
+    :func:`~pviaduct_lite.time_domain.benchmark.step_comparison`."""
     import subprocess
     import sys
 
     out: dict = {"n_spans": n_spans}
-    for what in ("time", "periodic"):
+    for what in ("time", "periodic", "step"):
         r = subprocess.run([sys.executable, "-c",
                             "from pviaduct_lite.interfaces.bench import run_time_domain_child; "
                             f"run_time_domain_child({what!r}, {n_spans})"],
@@ -151,6 +162,28 @@ def time_domain_cost(n_spans: int = 13) -> dict:
         out[what] = json.loads(r.stdout.strip().splitlines()[-1])
     out["time_over_periodic"] = out["time"]["seconds"] / out["periodic"]["seconds"]
     return out
+
+
+def plot_step(st: dict, path) -> None:
+    """ms per step of each time step of the step comparison."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    label = {"banded": "banded Cholesky", "splu": "SuperLU (solver='splu')",
+             "previous": "before the sub-package"}
+    names = list(st["ms_per_step"])
+    fig, ax = plt.subplots(figsize=(6.5, 2.6))
+    ax.barh([label.get(k, k) for k in names], [st["ms_per_step"][k] for k in names])
+    for i, k in enumerate(names):
+        ax.text(st["ms_per_step"][k], i, f" {st['ms_per_step'][k]:.2f} ms "
+                f"({st['speedup_over'][k]:.2f} x banded)", va="center", fontsize=8)
+    ax.set_xlabel("wall time per step [ms]")
+    ax.set_title(f"time domain, {st['n_spans']} spans, both vehicles, cosine and sine",
+                 fontsize=9)
+    ax.set_xlim(0, 1.6 * max(st["ms_per_step"].values()))
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
 
 
 def speedup(n_freq_reduced: int = 41, n_freq_fast: int = 4001) -> dict:
@@ -361,6 +394,8 @@ def main() -> None:
     plot(result, d / "bench.png")
     if "sweep" in result:
         plot_sweep(result["sweep"], d / "bench_sweep.png")
+    if "time_domain" in result:
+        plot_step(result["time_domain"]["step"], d / "bench_time_domain.png")
     for plane, r in result["planes"].items():
         print(f"{ {'in': 'in-plane', 'out': 'out-of-plane'}[plane]}: {r['ndof']} dofs, half-bandwidth {r['bandwidth']}; "
               f"form+factor {1e3 * r['banded_form_factor_s']:.3f} ms, "
@@ -385,6 +420,11 @@ def main() -> None:
               f"periodic method for the same result {e['periodic']['seconds']:.1f} s, "
               f"{e['periodic']['peak_rss_bytes'] / 2**20:.0f} MiB; "
               f"ratio x{e['time_over_periodic']:.2f}")
+        st = e["step"]
+        print("time step, ms per step: " + ", ".join(
+            f"{k} {v:.3f} (x{st['speedup_over'][k]:.2f})" for k, v in st["ms_per_step"].items())
+            + "; largest difference from SuperLU's histories: " + ", ".join(
+            f"{k} {v:.1e}" for k, v in st["largest_difference_from_splu"].items()))
     if "sweep" in result:
         e = result["sweep"]
         rates = ", ".join(f"{k} worker(s) {v['points_per_s']:.2f} pt/s (start {v['cluster_start_s']:.1f} s, "
