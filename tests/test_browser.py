@@ -8,7 +8,11 @@ loads the page, runs its scripts, and dumps the DOM and a network log.  Checks:
 * every image on the page was served with status 200, and no page resource failed;
 * every equation is typeset: MathJax replaced each math element (mjx-container),
   and no raw TeX delimiters remain in the visible text;
-* the page logged nothing to the console (no errors, no uncaught exceptions).
+* the page logged nothing to the console (no errors, no uncaught exceptions);
+* one numbering, the toc's: no title or navigation entry with a second number, a
+  link that says "chapter N" / "Section N.M" leads where the toc numbers so, and no
+  section number written by hand in the text (this check reads the built HTML and
+  needs no browser).
 
 Screenshots of the introduction and of chapter 7 go to ``_build/screenshots``.
 ``make test`` runs this after ``make book`` with PVIADUCT_BROWSER_TEST=1; run
@@ -41,10 +45,14 @@ if not (HTML / "index.html").is_file():
         raise RuntimeError("no built book in _build/html: run `make book` first")
     pytest.skip("no built book (run `make book`, or `make test` which builds it)",
                 allow_module_level=True)
-if CHROMIUM is None:
-    if os.environ.get("PVIADUCT_BROWSER_TEST") == "1":
-        raise RuntimeError("chromium is not installed (make test installs Debian's package)")
-    pytest.skip("chromium not installed", allow_module_level=True)
+
+
+def _need_chromium() -> None:
+    if CHROMIUM is None:
+        if os.environ.get("PVIADUCT_BROWSER_TEST") == "1":
+            raise RuntimeError("chromium is not installed (make test installs Debian's "
+                               "package)")
+        pytest.skip("chromium not installed")
 
 PAGES = sorted(str(p.relative_to(HTML)) for p in HTML.rglob("*.html")
                if "_static" not in p.parts and "_sources" not in p.parts)
@@ -77,6 +85,7 @@ def server():
 
 
 def _chromium(url: str, *extra: str) -> tuple[str, str, dict]:
+    _need_chromium()
     with tempfile.TemporaryDirectory() as tmp:
         netlog = Path(tmp) / "net.json"
         r = subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={tmp}/profile",
@@ -154,3 +163,80 @@ def test_screenshots(server, page, name):
     _chromium(f"{server}/{page}", f"--screenshot={target}", "--window-size=1280,2400",
               "--hide-scrollbars")
     assert target.is_file() and target.stat().st_size > 20_000, f"no screenshot of {page}"
+
+
+# --------------------------------------------------------------- one numbering
+_NUM = r"\d+(?:\.\d+)*"
+_MENTION = re.compile(rf"\b([Ss]ections?|[Cc]hapters?)\s+({_NUM})\b")
+
+
+def _strip(html: str) -> str:
+    return re.sub(r"\s+", " ", re.sub(r"(?s)<[^>]+>", "", html)).strip()
+
+
+@functools.lru_cache(maxsize=1)
+def _book_numbers() -> tuple[dict[str, str], dict[tuple[str, str], str]]:
+    """The toc's numbers as Sphinx rendered them: page -> number (from the page's
+    title) and (page, anchor) -> number (from the numbered headings)."""
+    pages, anchors = {}, {}
+    for page in PAGES:
+        html = (HTML / page).read_text(encoding="utf-8")
+        m = re.search(r"<title>(.*?)</title>", html, re.S)
+        title = _strip(m.group(1)) if m else ""
+        n = re.match(rf"({_NUM})\. ", title)
+        if n:
+            pages[page] = n.group(1)
+        for sec in re.finditer(r'<section id="([^"]+)"[^>]*>\s*<h\d[^>]*>(.*?)</h\d>', html,
+                               re.S):
+            n = re.match(rf"({_NUM})\. ", _strip(sec.group(2)))
+            if n:
+                anchors[(page, sec.group(1))] = n.group(1)
+    return pages, anchors
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_one_numbering_the_tocs(page):
+    """Chapter and section numbers come from the toc alone: no page title or navigation
+    entry carries a second, hand-written number ("9. 9. ..."), no heading starts with
+    one, a link that says "chapter N" or "Section N.M" leads to the page or section the
+    toc numbers so, and a section number (N.M) is never written by hand in the text."""
+    html = (HTML / page).read_text(encoding="utf-8")
+    m = re.search(r"<title>(.*?)</title>", html, re.S)
+    title = _strip(m.group(1)) if m else ""
+    assert not re.match(rf"{_NUM}\. {_NUM}\. ", title), f"{page}: title '{title}'"
+    for entry in re.findall(r'<li class="toctree-l\d[^"]*">\s*<a[^>]*>(.*?)</a>', html, re.S):
+        text = _strip(entry)
+        assert not re.match(rf"{_NUM}\. {_NUM}\. ", text), f"{page}: navigation '{text}'"
+    h1 = re.search(r"<h1[^>]*>(.*?)</h1>", html, re.S)
+    if h1:
+        text = _strip(re.sub(r'<span class="section-number">.*?</span>', "", h1.group(1)))
+        assert not re.match(rf"{_NUM}\.? ", text), f"{page}: heading numbered by hand '{text}'"
+    pages, anchors = _book_numbers()
+    body = re.search(r'(?s)<article[^>]*role="main"[^>]*>(.*)</article>', html)
+    body = body.group(1) if body else html
+    body = re.sub(r"(?is)<(script|style|pre|code|mjx-container|math)\b.*?</\1>", " ", body)
+    wrong = []
+    base = page.rsplit("/", 1)[0] + "/" if "/" in page else ""
+    for link in re.finditer(r'<a [^>]*href="([^"]*)"[^>]*>(.*?)</a>', body, re.S):
+        m = _MENTION.search(_strip(link.group(2)))
+        if not m:
+            continue
+        href = link.group(1)
+        target, _, anchor = href.partition("#")
+        target = os.path.normpath(base + target) if target else page
+        said = m.group(2)
+        # a numbered heading, else the numbered page (a label above its title), else
+        # an unnumbered page (a heading that names a chapter: it must exist)
+        meant = anchors.get((target, anchor)) or pages.get(target)
+        if meant is None:
+            if "." in said or said not in pages.values():
+                wrong.append(f"link '{_strip(link.group(2))}' -> {href}: no such chapter")
+        elif meant != said:
+            wrong.append(f"link '{_strip(link.group(2))}' -> {href} is numbered {meant}")
+    text = re.sub(r'(?s)<a [^>]*href="[^"]*"[^>]*>.*?</a>', " ", body)
+    for m in _MENTION.finditer(_strip(text)):
+        if "." in m.group(2):
+            wrong.append(f"'{m.group(0)}' written by hand (use a cross-reference)")
+        elif m.group(2) not in pages.values():
+            wrong.append(f"'{m.group(0)}': the toc has no such chapter")
+    assert not wrong, f"{page}:\n" + "\n".join(wrong)

@@ -117,7 +117,7 @@ def check_point(p: Parameters, numerics: Numerics) -> None:
                              f"n_harmonics = {p.n_harmonics} (the N of the point)")
 
 
-#: the wheel-unloading limit Delta Q / Q of EN 14363 (chapter 8.1)
+#: the wheel-unloading limit Delta Q / Q of EN 14363 (chapter 8, *Beyond the periodic method*)
 UNLOADING_LIMIT = 0.6
 
 # name -> (unit, meaning); per plane with the suffix _in / _out unless in-plane only
