@@ -28,4 +28,6 @@ Modules
     histories.
 :mod:`.comparison`
     The time domain against the periodic method: the check of chapter 8.
+:mod:`.benchmark`
+    The cost of the time step, side by side with the solver it replaced.
 """

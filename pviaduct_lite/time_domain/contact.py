@@ -102,7 +102,7 @@ class Crossing:
         self.force[track.on] = loads
         self._B = np.zeros((step.n_free, ncol + 1), order="F")
         self._F = np.zeros((step.n_free, ncol), order="F")
-        self._du = np.zeros((step.n_free, ncol))
+        self._d = np.zeros((step.n_free, ncol))
 
     def solve(self, k: int, r: NDArray) -> NDArray:
         """The structure's correction d of step k (the vehicle on the viaduct) from
@@ -141,7 +141,7 @@ class Crossing:
         F = self._F                                # d = y + coef w, Y's layout
         np.multiply(wv[:, None], coef[None, :], out=F)
         F += Y
-        return c_ordered(F, self._du)
+        return c_ordered(F, self._d)
 
     def _enter(self, rows: NDArray, w: NDArray, dw: NDArray) -> None:
         """Entry: each body starts on the beam in static equilibrium, moving with it."""

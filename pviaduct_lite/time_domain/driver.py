@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -186,12 +187,8 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     t_enter = k_enter * dt
     n_steps = int(math.ceil(t_end / dt))
     t = np.arange(n_steps + 1) * dt
-    # columns with the same wave are the same run until the vehicles enter: one
-    # column of the step carries each such group until then (integrate)
-    waves = [(c.phase, c.seismic) for c in columns]
-    distinct = list(dict.fromkeys(waves))
-    shared = np.array([distinct.index(k) for k in waves])
-    step = NewmarkZener(vd, dt, len(distinct), solver)
+    shared = same_wave(columns)
+    step = NewmarkZener(vd, dt, shared.max() + 1, solver)
     base = BaseMotion(trace, plane, np.array(vd.chain.piers, float) * p.L,
                       [c.phase for c in columns], [float(c.seismic) for c in columns],
                       t_ramp, t)
@@ -208,14 +205,23 @@ def simulate(p: Parameters, plane: str, n_spans: int, columns: list[Column],
     probe = integrate(step, base, crossing, t, probe_rows, shared)
     if crossing is None:                          # no vehicle: nothing touches the beam
         force = np.zeros((n_steps + 1, len(columns)))
-        hist = (force, force.copy(), np.full_like(force, np.nan), np.full(n_steps + 1, np.nan))
-    else:
-        hist = (crossing.force, crossing.contact, crossing.wheel, crossing.track.x)
+        crossing = SimpleNamespace(force=force, contact=force.copy(),
+                                   wheel=np.full_like(force, np.nan),
+                                   track=SimpleNamespace(x=np.full(n_steps + 1, np.nan)))
     return TimeDomainResult(viaduct=vd, trace=trace, columns=list(columns), dt=dt, t=t,
-                            t_enter=t_enter, x=hist[3], force=hist[0], contact=hist[1],
-                            wheel=hist[2], probe_span=probe_span,
-                            probe_nodes=probe_nodes, probe=probe,
+                            t_enter=t_enter, x=crossing.track.x, force=crossing.force,
+                            contact=crossing.contact, wheel=crossing.wheel,
+                            probe_span=probe_span, probe_nodes=probe_nodes, probe=probe,
                             steps_per_sample=steps_per_sample)
+
+
+def same_wave(columns: list[Column]) -> NDArray:
+    """For each column, the index of its wave (phase and whether it is shaken) among
+    the batch's distinct waves, in order of appearance: columns of one wave are the
+    same run until the vehicles enter (:func:`integrate`)."""
+    waves = [(c.phase, c.seismic) for c in columns]
+    distinct = list(dict.fromkeys(waves))
+    return np.array([distinct.index(w) for w in waves])
 
 
 def integrate(step: NewmarkZener, base: BaseMotion, crossing: Crossing | None,

@@ -1,26 +1,32 @@
 """Factorizations of the time step's effective matrix: banded Cholesky, banded LU, SuperLU.
 
-The integrator (:mod:`.integrator`) solves S u = r on the free dofs once (or twice)
-per step, S = c_m M + c_d C + K' with c_m = 4/dt^2, c_d = 2/dt and K' = K_s +
-(1 - c B) K_inf the springs and the elements' share of the Zener solid; S does not
-change during a run, so it is factorized once.  S is symmetric (the element, spring
-and mass matrices are) and positive definite (c_m M is, and C and K' are
-semi-definite), so a Cholesky factor exists; :func:`factorize` checks both and falls
-back to a banded LU with partial pivoting otherwise.
+The integrator (:mod:`.integrator`) solves S d = r on the free dofs once per step
+(twice at a joint, where the mass matrix is solved too), S = c_m M + c_d C + K' with
+c_m = 4/dt^2, c_d = 2/dt and K' = K_s + (1 - c B) K_inf the springs and the elements'
+share of the Zener solid; S does not change during a run, so it is factorized once.
+S is symmetric (the element, spring and mass matrices are) and positive definite
+(c_m M is, and C and K' are semi-definite), so a Cholesky factor exists;
+:func:`factorize` checks both (symmetry to 1e-12, and LAPACK's dpbtrf fails on a
+matrix that is not positive definite) and falls back to a banded LU with partial
+pivoting otherwise.
 
-Why a module of its own: the solve is half the cost of a step, and its choice is
-the one option of the integrator (``solver``) that must not change a result:
+Why a module of its own: the solve is the largest share of a step (~45 % at 13 spans
+with both vehicles: four columns and the contact's), and its choice is the one
+option of the integrator (``solver``) that must not change a result:
 
 * ``'banded'``: S in the band numbering of
   :meth:`~pviaduct_lite.time_domain.viaduct.FiniteViaduct.band_order` (half-bandwidth
-  8 whatever the number of spans), LAPACK's banded Cholesky (``dpbtrf``, through
-  :func:`scipy.linalg.cholesky_banded`) and its triangular solves (``dpbtrs``);
+  9 whatever the number of spans), LAPACK's banded Cholesky (``dpbtrf``, through
+  :func:`scipy.linalg.cholesky_banded`), the band's zeros dropped (~4 nonzeros per
+  column of the factor), and the triangular solves of :class:`BandedCholesky`;
 * ``'splu'``: SuperLU (:func:`scipy.sparse.linalg.splu`) on the assembly's own
   numbering, the solver of the first version, kept so that the two can be run side
-  by side (:mod:`pviaduct_lite.interfaces.bench`, ``tests/test_time_domain_solvers.py``).
+  by side (:mod:`.benchmark`, ``tests/test_time_domain_solvers.py``).
 
-Both return the same solution to round-off (~1e-15 relative); over a whole run the
-histories agree to better than 1e-10 of their largest value.
+Both return the same solution to round-off (~1e-15 relative).  Over a whole run the
+histories agree to 1e-10 of their largest value in-plane (6e-11 on chapter 8's
+13 spans); out-of-plane the histories carry ~1e-9 of round-off of their own (a change
+of 1e-15 in the wave's amplitude moves them by as much), and the two agree to that.
 """
 
 from __future__ import annotations
@@ -57,11 +63,12 @@ class BandedCholesky:
     LAPACK's ``dpbtrf`` factorizes (through :func:`scipy.linalg.cholesky_banded`);
     the two triangular solves of :meth:`solve` run in SuperLU's triangular kernel
     (``scipy.sparse.linalg._dsolve._superlu.gstrs``, the kernel of the public
-    :func:`scipy.sparse.linalg.spsolve_triangular`), which takes several right-hand
-    sides per pass over the factor: 0.4 ms for 5 columns at 13 spans against 0.6 ms
-    for LAPACK's ``dpbtrs``, which solves column by column.  The kernel is private to
-    SciPy: it is checked against ``dpbtrs`` on the factor when set up, and ``dpbtrs``
-    serves if it is missing or disagrees (``kernel`` says which runs).
+    :func:`scipy.sparse.linalg.spsolve_triangular`), whose loops run over the factor's
+    nonzeros only (the band's zeros dropped) with no BLAS call per row: 0.37 ms for
+    5 columns at 13 spans against 0.64 ms for LAPACK's ``dpbtrs``, whose ``dtbsv``
+    calls a BLAS kernel for every row and column.  The kernel is private to SciPy: it
+    is checked against ``dpbtrs`` on the factor when set up, and ``dpbtrs`` serves if
+    it is missing or disagrees (``kernel`` says which runs).
 
     Raises :class:`numpy.linalg.LinAlgError` if S is not positive definite.
     """
