@@ -61,12 +61,14 @@ def largest_difference(a, b) -> float:
 def step_comparison(n_spans: int = 13, repeat: int = 3) -> dict:
     """The time step side by side: chapter 8's in-plane crossing (both vehicles, cosine
     and sine runs, 4 steps per sample, entry at 2 s) with each solver in turn,
-    ``repeat`` times.  Returns the steps, ms per step of each (the fastest of its runs,
+    ``repeat`` times.  Returns the steps, the banded factorization (free dofs,
+    half-bandwidth, triangular kernel), ms per step of each (the fastest of its runs,
     the whole call over its steps: assembly and factorization included), each one's
     time over the banded one's, and the largest difference of the histories from
     SuperLU's (:func:`largest_difference`)."""
     from .comparison import CHECK_DEFAULTS, coupled_columns
     from .driver import simulate
+    from .integrator import NewmarkZener
 
     p = Parameters.paper().replace(**CHECK_DEFAULTS)
     kw = dict(t_end=2.0 + (n_spans - 1) * p.L / p.v, t_enter=2.0, steps_per_sample=4)
@@ -80,7 +82,11 @@ def step_comparison(n_spans: int = 13, repeat: int = 3) -> dict:
                 res[name] = sim(p, "in", n_spans, coupled_columns(), **kw)
                 best[name] = min(best.get(name, np.inf), time.perf_counter() - t0)
     steps = len(res["banded"].t) - 1
+    st = NewmarkZener(res["banded"].viaduct, res["banded"].dt, 1)
     return {"n_spans": n_spans, "steps": steps, "repeat": repeat,
+            "banded": {"factorization": st.factor.kind, "free_dofs": st.n_free,
+                       "half_bandwidth": st.factor.kd,
+                       "triangular_kernel": getattr(st.factor, "kernel", None)},
             "ms_per_step": {k: 1e3 * v / steps for k, v in best.items()},
             "speedup_over": {k: v / best["banded"] for k, v in best.items()},
             "largest_difference_from_splu": {k: largest_difference(r, res["splu"])

@@ -121,7 +121,8 @@ class Crossing:
         B[rows, -1] = w
         X = st.solve(B)
         Y, wv = X[:, :-1], X[:, -1]
-        sums = (w @ Y[rows], w @ wv[rows], w @ st.predicted(rows))   # n.y, n.w, nu*
+        nX = w @ X[rows]
+        sums = (nX[:-1], nX[-1], w @ st.predicted(rows))   # n.Y, n.w, nu*
         coef, nu, z1 = self._combine(*sums)
         if self.unilateral and len(veh):
             # a spring that would pull lets go; a wheel in flight that would
