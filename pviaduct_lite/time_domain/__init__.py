@@ -20,7 +20,7 @@ Modules
 :mod:`.vehicle`
     The moving mass and the MSS: their own dofs and their condensation on the
     contact spring.
-:mod:`.contact`
+:mod:`.contact` (:mod:`pviaduct_lite.time_domain.contact`)
     The vehicle's track along the viaduct, the coupled solve (Sherman-Morrison), the
     bilateral and unilateral contact laws and the joint event.
 :mod:`.driver`

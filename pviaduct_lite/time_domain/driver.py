@@ -2,10 +2,12 @@
 
 :func:`simulate` checks the inputs, builds the finite viaduct (:mod:`.viaduct`), the
 structure's step (:mod:`.integrator`), the vehicles (:mod:`.vehicle`) and their
-contact (:mod:`.contact`), and steps them; it holds no physics of its own.  The
-module is named for its role rather than after :func:`simulate`, so that importing
-it (``from pviaduct_lite.time_domain import driver``) is never mistaken for the
-function.
+contact (:mod:`~pviaduct_lite.time_domain.contact`), and steps them; it holds no
+physics of its own.  The module is named for its role rather than after
+:func:`simulate`, so that importing it (``from pviaduct_lite.time_domain import
+driver``) is never mistaken for the function.  Columns of one wave share one state
+until the vehicles enter (:func:`same_wave`, :func:`integrate`): until then they are
+one run.
 
 Several *columns* run at once through the same factorization: each has its own
 vehicle model (or none) and its own seismic phase phi; a cosine (phi = 0) and a sine
@@ -96,7 +98,8 @@ def time_step(p: Parameters, columns: list[Column], steps_per_sample: int,
               contact: str = "bilateral") -> float:
     """The time step dt = (dt_elements L / n_beam) / v / steps_per_sample (s), after
     the checks of the inputs it depends on: the columns' models, the contact law, a
-    finite contact spring and at least :data:`STEPS_PER_CONTACT_PERIOD` steps per
+    finite contact spring and at least
+    :data:`~pviaduct_lite.time_domain.vehicle.STEPS_PER_CONTACT_PERIOD` steps per
     period of the contact oscillation."""
     for c in columns:
         if c.model not in COLUMN_MODELS:

@@ -17,7 +17,7 @@
   column, the effective matrix S = c_m M + c_d C + K' factorized once
   (:mod:`.solvers`) and one sparse operator that forms the known part of the step's
   load from the old state in one product; the vehicles (:mod:`.vehicle`,
-  :mod:`.contact`) add their rank-one terms around its solve.
+  :mod:`~pviaduct_lite.time_domain.contact`) add their rank-one terms around its solve.
 
 The module holds what makes the scheme second order and nothing of the vehicles, so
 that a new excitation (a recorded earthquake) or a stability study of the scheme
@@ -317,7 +317,7 @@ class NewmarkZener:
     def accelerate(self, f: NDArray) -> None:
         """a += M_ff^{-1} f (and g with it, v unchanged): the accelerations restarted
         from equilibrium after a jump f of the nodal forces (the joint event of
-        :mod:`.contact`)."""
+        :mod:`~pviaduct_lite.time_domain.contact`)."""
         if self._mass is None:
             self._mass = factorize(self.M_ff, self.solver)
         da = c_ordered(self._mass.solve(f), self._t)

@@ -7,7 +7,8 @@ D z_1 = q + k_c nu e_0 (D = c_m M_v + c_d C_v + K_v + k_c e_0 e_0^T, q the old
 state's share, e_0 the body in contact), so z_1 = D^{-1} q + k_c nu D^{-1} e_0 and the
 contact force on the beam, k_c (z_1,0 - nu), is kappa (nu* - nu) with
 kappa = k_c (1 - k_c (D^{-1})_00): condensed on the contact, the vehicle adds the
-rank-one term kappa n n^T to the structure's matrix (:mod:`.contact` solves it).
+rank-one term kappa n n^T to the structure's matrix (solved in
+:mod:`~pviaduct_lite.time_domain.contact`).
 
 :class:`Vehicles` holds every vehicle of a batch (one per column that carries one) as
 one block-diagonal system, so that a step of all of them is a handful of small array
