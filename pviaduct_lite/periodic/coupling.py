@@ -76,11 +76,6 @@ class PlaneResult:
         """psi' = omega_s - k_s v, rad/s."""
         return self.trace.psi_dot
 
-    @property
-    def k_s(self) -> float:
-        """Trace wavenumber of the wave along x, rad/m."""
-        return self.trace.k
-
     def series(self, coeff: NDArray) -> NDArray:
         """e^{i psi' t} sum_k coeff_k e^{i Omega_k t} at the contact samples."""
         return series(coeff, self.j, self.t, self.psi_dot, self.trace.v, self.contact.L)

@@ -143,26 +143,24 @@ PLANE_QUANTITIES: dict[str, tuple[str, str]] = {
     "joint_step": ("m", "relative transverse displacement across a joint under the wave "
                         "(0 where it vanishes: at theta_s = 90 deg)"),
     "joint_kink": ("rad", "relative rotation across a joint under the wave"),
-    "dN_force_ratio_mean": ("-", "force_ratio_mean at N minus at the check's lower N"),
-    "dN_force_ratio_rms": ("-", "force_ratio_rms at N minus at the lower N"),
-    "dN_force_ratio_max": ("-", "force_ratio_max at N minus at the lower N"),
-    "dN_disp_fraction_mass_higher": ("-", "disp_fraction_mass_higher at N minus at the "
-                                          "lower N"),
-    "dN_force_variation_ratio": ("-", "force_variation_ratio at N minus at the lower N"),
-    "dN_accel_max_mass": ("-", "relative change of accel_max_mass from the lower N to N"),
-    "dN_accel_max_mss": ("-", "relative change of accel_max_mss from the lower N to N"),
 }
+#: the quantities whose change from the check's lower N to N is reported (``dN_*``):
+#: the difference of the ratios, the relative change of the accelerations
+DN_DIFFERENCE = ("force_ratio_mean", "force_ratio_rms", "force_ratio_max",
+                 "disp_fraction_mass_higher", "force_variation_ratio")
+DN_RELATIVE = ("accel_max_mass", "accel_max_mss")
+PLANE_QUANTITIES.update({f"dN_{n}": ("-", f"{n} at N minus at the check's lower N")
+                         for n in DN_DIFFERENCE})
+PLANE_QUANTITIES.update({f"dN_{n}": ("-", f"relative change of {n} from the lower N to N")
+                         for n in DN_RELATIVE})
+_WHO = {"mass": "the moving mass", "mss": "the MSS"}
 IN_PLANE_QUANTITIES: dict[str, tuple[str, str]] = {
-    "unloading_mass": ("-", "wheel unloading Delta Q/Q of the moving mass, with the weight"),
-    "unloading_mss": ("-", "wheel unloading Delta Q/Q of the MSS, with the weight"),
-    "gamma_limit_mass": ("m", "Gamma_a at which the moving mass's Delta Q/Q reaches 0.6 "
-                              "(EN 14363; 0: the weight alone)"),
-    "gamma_limit_mss": ("m", "Gamma_a at which the MSS's Delta Q/Q reaches 0.6 "
-                             "(EN 14363; 0: the weight alone)"),
-    "gamma_star_mass": ("m", "Gamma_a at which the moving mass's linear contact pulls "
-                             "(0: the weight alone)"),
-    "gamma_star_mss": ("m", "Gamma_a at which the MSS's linear contact pulls (0: the weight "
-                            "alone)"),
+    **{f"unloading_{m}": ("-", f"wheel unloading Delta Q/Q of {w}, with the weight")
+       for m, w in _WHO.items()},
+    **{f"gamma_limit_{m}": ("m", f"Gamma_a at which {w}'s Delta Q/Q reaches 0.6 "
+                                 "(EN 14363; 0: the weight alone)") for m, w in _WHO.items()},
+    **{f"gamma_star_{m}": ("m", f"Gamma_a at which {w}'s linear contact pulls "
+                                "(0: the weight alone)") for m, w in _WHO.items()},
 }
 
 
@@ -243,10 +241,9 @@ def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = No
                       "accel_max_mss", "accel_max_seismic"):
                 q[n] = 0.0
             q["felt_freq_mass"] = q["felt_freq_mss"] = math.nan
-        for n in ("force_ratio_mean", "force_ratio_rms", "force_ratio_max",
-                  "disp_fraction_mass_higher", "force_variation_ratio"):
+        for n in DN_DIFFERENCE:
             q[f"dN_{n}"] = (q[n] - check[plane][n]) if check is not None else math.nan
-        for n in ("accel_max_mass", "accel_max_mss"):
+        for n in DN_RELATIVE:
             q[f"dN_{n}"] = (1 - _ratio(check[plane][n], q[n])) if check is not None else math.nan
         out.update({f"{n}_{plane}": q[n] for n in PLANE_QUANTITIES})
     r = ex.planes["in"]
