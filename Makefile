@@ -68,18 +68,26 @@ browser:
 #     beside 1 and 2 (two cores: the book's kernels and the tests run side by side);
 #     its log is printed when it ends (_build/book.log); BLAS and OpenMP run one thread
 #     per process here, so that the two sides share the two cores without spinning
-#  4. the built book in headless Chromium, offline
+#  4. the built book in headless Chromium, offline (Debian's chromium is installed,
+#     if missing, beside 1-3: the download does not hold up the suites)
+# Each side job writes its exit code to _build/*.rc (a failure there never stops the
+# others: the shell runs with -e, so the code is caught inside the job).
 test: export OMP_NUM_THREADS = 1
 test: export OPENBLAS_NUM_THREADS = 1
 test: export MKL_NUM_THREADS = 1
-test: $(STAMP) browser
-	status=0; mkdir -p _build; rm -f _build/book.rc; \
-	( $(MAKE) --no-print-directory book > _build/book.log 2>&1; echo $$? > _build/book.rc ) & book=$$!; \
+test: $(STAMP)
+	status=0; mkdir -p _build; rm -f _build/book.rc _build/browser.rc; \
+	( $(MAKE) --no-print-directory browser > _build/browser.log 2>&1 \
+	  && echo 0 > _build/browser.rc || echo 1 > _build/browser.rc ) & browser=$$!; \
+	( $(MAKE) --no-print-directory book > _build/book.log 2>&1 \
+	  && echo 0 > _build/book.rc || echo 1 > _build/book.rc ) & book=$$!; \
 	MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider tests --ignore=tests/test_browser.py || status=1; \
 	PVIADUCT_PERTURB=1e-12 MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider --nbval-lax \
 	  --nbval-sanitize-with tests/nbval_sanitize.cfg tests/notebook_outputs || status=1; \
-	wait $$book; echo "---- the book (make book) ----"; cat _build/book.log; \
+	wait $$book || true; echo "---- the book (make book) ----"; cat _build/book.log; \
 	[ "$$(cat _build/book.rc 2>/dev/null)" = 0 ] || { echo "make book failed"; status=1; }; \
+	wait $$browser || true; cat _build/browser.log; \
+	[ "$$(cat _build/browser.rc 2>/dev/null)" = 0 ] || { echo "installing chromium failed"; status=1; }; \
 	PVIADUCT_BROWSER_TEST=1 $(BIN)/python -m pytest -p no:cacheprovider tests/test_browser.py || status=1; \
 	exit $$status
 

@@ -3,10 +3,8 @@
 An independent check of the periodic (Floquet/Fourier) route that shares with it only
 the element matrices and the spring table; chapter 8 is the story.  Nothing is
 re-exported here; import the modules by name, e.g.
-``from pviaduct_lite.time_domain.driver import Column, simulate``.
+``from pviaduct_lite.time_domain.driver import Column, simulate``.  Its modules:
 
-Modules
--------
 :mod:`.viaduct`
     The finite viaduct: its matrices (Zener elements at E_inf, springs, mass,
     absorbing end zones), its band numbering, the contact vectors under the vehicle,

@@ -17,9 +17,9 @@ option of the integrator (``solver``) that must not change a result:
 * ``'banded'``: S in the band numbering of
   :meth:`~pviaduct_lite.time_domain.viaduct.FiniteViaduct.band_order` (half-bandwidth
   9 whatever the number of spans), LAPACK's banded Cholesky (``dpbtrf``, through
-  :func:`scipy.linalg.cholesky_banded`), the band's zeros dropped (~4 nonzeros per
+  ``scipy.linalg.cholesky_banded``), the band's zeros dropped (~4 nonzeros per
   column of the factor), and the triangular solves of :class:`BandedCholesky`;
-* ``'splu'``: SuperLU (:func:`scipy.sparse.linalg.splu`) on the assembly's own
+* ``'splu'``: SuperLU (``scipy.sparse.linalg.splu``) on the assembly's own
   numbering, the solver of the first version, kept so that the two can be run side
   by side (:mod:`.benchmark`, ``tests/test_time_domain_solvers.py``).
 
@@ -60,10 +60,10 @@ def _band_rows(A: sp.spmatrix, offset: int, rows: int, upper_only: bool) -> NDAr
 class BandedCholesky:
     """S = U^T U of a symmetric positive definite banded matrix (upper band storage).
 
-    LAPACK's ``dpbtrf`` factorizes (through :func:`scipy.linalg.cholesky_banded`);
+    LAPACK's ``dpbtrf`` factorizes (through ``scipy.linalg.cholesky_banded``);
     the two triangular solves of :meth:`solve` run in SuperLU's triangular kernel
     (``scipy.sparse.linalg._dsolve._superlu.gstrs``, the kernel of the public
-    :func:`scipy.sparse.linalg.spsolve_triangular`), whose loops run over the factor's
+    ``scipy.sparse.linalg.spsolve_triangular``), whose loops run over the factor's
     nonzeros only (the band's zeros dropped) with no BLAS call per row: 0.37 ms for
     5 columns at 13 spans against 0.64 ms for LAPACK's ``dpbtrs``, whose ``dtbsv``
     calls a BLAS kernel for every row and column.  The kernel is private to SciPy: it
