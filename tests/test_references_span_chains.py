@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 from numpy.testing import assert_allclose
 from scipy.integrate import simpson
 
@@ -131,21 +132,59 @@ def test_strongly_damped_suspension_converges_geometrically():
 N_CHAIN = 60
 
 
+def suspension_multipliers(eta_v: float) -> NDArray:
+    """The span-to-span multipliers e^{s T} of the MSS on a rigid path, by hand.
+
+    With the wheel held (z_w = 0), the massless node between k_I and (k_II || eta_v)
+    gives (k_I + k_II + eta_v s) Z_i = (k_II + eta_v s) Z_v, and the body
+    M_v s^2 Z_v = -k_I Z_i, so the roots s of the cubic
+
+        eta_v M_v s^3 + M_v (k_I + k_II) s^2 + eta_v k_I s + k_I k_II = 0
+
+    are the body mode (a complex pair) and the node's decay (real, fast).
+    """
+    s = np.roots([eta_v * M_V, M_V * (K_I + K_II), eta_v * K_I, K_I * K_II])
+    return np.exp(s * T)
+
+
+def test_span_map_on_a_rigid_path_is_the_suspension_cubic():
+    """The carried vehicle state against the characteristic polynomial of the body on a
+    rigid path: as the beam stiffens the span map's eigenvalues tend to e^{s T} of
+    :func:`suspension_multipliers`, to first order in the beam's compliance (the
+    vehicle's force deflects the beam by F L^3 / (48 EI), against F / k_s in the
+    suspension: k_s L^3 / (48 EI) = 1e-6 at EI x 1e5), ten times closer per decade."""
+    ref = np.sort_complex(suspension_multipliers(ETA_V))
+    dev = []
+    for stiffer in (1e4, 1e5):
+        kw = dict(**{**SPRUNG, "EI": BEAM["EI"] * stiffer}, c=2e-3, eta_v=ETA_V, **FAST)
+        Phi, *_ = affine_span_map(kw)
+        dev.append(np.abs(np.sort_complex(np.linalg.eigvals(Phi)) - ref).max())
+    k_s = K_I * K_II / (K_I + K_II)
+    assert dev[1] < 2 * k_s * BEAM["L"] ** 3 / (48 * BEAM["EI"] * 1e5)
+    assert dev[0] / dev[1] == pytest.approx(10, rel=0.2)
+
+
 def test_realistic_row_of_spans_periodic_steady_state():
     kw = dict(**SPRUNG, c=2e-3, eta_v=ETA_V, n_modes=20, dt=T / 40)
     Phi, b, f_b, G_t, _ = affine_span_map(kw)
     lam = np.linalg.eigvals(Phi)
     rho = np.abs(lam).max()
-    # on the bridge the body mode decays with zeta ~ 0.027 (0.010 on a rigid support),
-    # i.e. by 0.935 per span
-    w_body = np.abs(np.log(lam[np.argmax(np.abs(lam))])) / T
-    assert -math.log(rho) / T / w_body == pytest.approx(0.027, abs=0.003)
-    assert rho == pytest.approx(0.935, abs=0.003)
-    # spans needed until the periodicity measure is < 1e-6: 179 (a direct
-    # 220-span chain with 30 modes gives 179 too, and 10 to 60 modes agree)
+    # the body mode on the lossy bridge decays faster than on a rigid path, whose
+    # multiplier the suspension's cubic gives by hand (zeta = 0.010 there): the
+    # Kelvin-Voigt beam under the wheel adds damping, it never removes it (measured
+    # 0.935 against 0.975; a lost coupling would give the rigid value, a wrong sign
+    # growth)
+    rho_rigid = np.abs(suspension_multipliers(ETA_V)).max()
+    assert rho < rho_rigid - 0.02
+    # the periodicity measure falls at the rate of the span map's spectral radius: the
+    # spans until it is < 1e-6 follow from rho and the first span's measure (177.4 by
+    # the rate, 179 counted; 2 spans of slack: the first whole span below 1e-6, and the
+    # body pair's turn of arg(lambda) = 2.5 rad per span, which makes the measure fall
+    # unevenly about its envelope rho^n)
     h_pred = predicted_periodicity(Phi, b, f_b, G_t, 300)
     n_needed = 2 + int(np.argmax(h_pred < 1e-6))
-    assert 170 <= n_needed <= 190
+    n_rate = 2 + math.log(1e-6 / h_pred[0]) / math.log(rho)
+    assert abs(n_needed - n_rate) <= 2
     # the largest direct chain affordable here follows that prediction
     r = sc.moving_sprung_mass_spans(n_spans=N_CHAIN, **kw)
     h = r["periodicity_history"]
