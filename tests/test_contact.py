@@ -34,7 +34,8 @@ def test_weight_alone_lifting_gives_zero_threshold():
 def test_static_wheel_load_and_history_ratio():
     p = Parameters.paper()
     assert static_wheel_load(p, "mass") == pytest.approx(static_wheel_load(p, "mss"))
-    assert static_wheel_load(p, "mass") == pytest.approx((p.M_v + p.M_w) * p.g)
+    # by hand: (155520 + 19440) kg x 9.81 m/s^2 (Section III's masses)
+    assert static_wheel_load(p, "mass") == pytest.approx(1716357.6, rel=1e-12)
     Q = 1.0e6
     assert unloading_ratio([-Q, -0.3 * Q, -1.5 * Q], Q) == pytest.approx(0.7)
     with pytest.raises(ValueError, match="model = 'bike'"):
