@@ -247,9 +247,7 @@ def claim_quantities(ex: Example, check: dict[str, dict[str, float]] | None = No
             q[f"dN_{n}"] = (1 - _ratio(check[plane][n], q[n])) if check is not None else math.nan
         out.update({f"{n}_{plane}": q[n] for n in PLANE_QUANTITIES})
     r = ex.planes["in"]
-    if not r.weight:
-        raise ValueError("the run has no weight family (include_weight=True)")
-    for m in ("mass", "mss"):
+    for m in ("mass", "mss"):      # from_plane stops a run without the weight family
         loss = ContactLoss.from_plane(r, ex.params, m)
         out[f"unloading_{m}"] = loss.unloading()
         out[f"gamma_star_{m}"] = loss.gamma_star
