@@ -174,11 +174,13 @@ def test_no_harmonic_is_a_named_error(tmp_path, args):
 
 
 def test_stability_writes_a_verdict_per_vehicle_and_plane(tmp_path):
-    """The tiny model (its window of 32 s resolves eps = 0.4 1/s): one record per vehicle
-    and plane with the issue's fields, equal to periodic.stability's own answer; a line
-    on or above the axis is a named error."""
+    """The tiny model (N = 3 at both stages, windows of 43 and 85 s against 1 / eps =
+    2.5 s): one record per vehicle and plane with the issue's fields, equal to
+    periodic.crossing_stability's own answer; a line on or above the axis is a named
+    error."""
     from pviaduct_lite.interfaces.cli import main
-    from pviaduct_lite.periodic import stability as st
+    from pviaduct_lite.periodic.crossing_stability import (StabilitySetting,
+                                                           crossing_stability)
 
     tiny = ["--param", "n_beam=12", "--param", "n_pier=4", "--param", "n_freq=601",
             "--param", "n_harmonics=3", "--param", "k_c=3e8"]
@@ -187,7 +189,7 @@ def test_stability_writes_a_verdict_per_vehicle_and_plane(tmp_path):
                  *tiny]) == 0
     d = json.loads(out.read_text())
     p = Parameters.paper().with_strings([a for a in tiny if a != "--param"])
-    ref = st.least_stable(st.FreeVibration.build(p, "out"), "mss", eps=0.4)
+    ref = crossing_stability(p, "out", setting=StabilitySetting(eps=0.4))["mss"]
     for m in ("mass", "mss"):
         rec = d[m]["out"]
         assert rec["verdict"] in ("stable", "unstable", "undecided")

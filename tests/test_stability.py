@@ -74,6 +74,12 @@ class _OneRoot:
     def characteristics(self, model, sigmas):
         return [self.characteristic(model, z) for z in sigmas]
 
+    def characteristics_of(self, models, sigmas):
+        return {m: self.characteristics(m, sigmas) for m in models}
+
+    def mode(self, model, sigma):           # one harmonic, the force at sigma itself
+        return np.array([complex(sigma)]), np.array([1.0])
+
 
 def test_winding_counts_the_roots_below_a_line_and_muller_finds_them():
     one = _OneRoot(3.0 - 0.5j)
@@ -117,6 +123,7 @@ def test_least_stable_reaches_the_counted_roots():
     assert r.verdict == "unstable" and r.count == 1
     assert_allclose(r.sigma, 3.0 - 0.5j, atol=1e-8)
     assert_allclose(r.multiplier, np.exp(0.5 * P.L / P.v), rtol=1e-8)
+    assert_allclose(r.frequency, 3.0 / (2 * np.pi), rtol=1e-8)
     assert st.least_stable(one, "mass", eps=1.0).verdict == "stable"
 
 
@@ -140,3 +147,68 @@ def test_one_integral_for_a_line_equals_one_per_point(fv):
     assert_allclose(together, apart, rtol=1e-12)
     with pytest.raises(ValueError, match="share Im sigma"):
         fv.characteristics("mss", [2.0 - 0.8j, 3.0 - 0.4j])
+
+
+def test_the_polish_decides_and_a_root_it_moves_over_the_line_is_undecided():
+    """Counted and reached at the coarse stage, refined at the fine one: the verdict
+    is the fine root's (the secant from the coarse root); where the fine stage puts
+    the root between the line and the axis the verdict is 'undecided', not a guess."""
+    coarse = _OneRoot(3.0 - 0.5j)
+    r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.03 - 0.47j))
+    assert r.verdict == "unstable"
+    # the secant stops when its step is below 1e-6 |sigma| and returns the last point
+    # it evaluated, so within ~3e-6 of the root
+    assert_allclose(r.sigma, 3.03 - 0.47j, atol=5e-6)
+    assert_allclose(r.growth_rate, 0.47, atol=5e-6)
+    r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.0 - 0.1j))
+    assert r.verdict == "undecided" and "resolution" in r.reason
+    assert_allclose(st.secant_root(_OneRoot(3.0 - 0.5j), "mass", 3.2 - 0.4j, 0.01),
+                    3.0 - 0.5j, atol=1e-7)
+
+
+def test_the_deflation_removes_the_rigid_path_poles_and_keeps_the_count():
+    """g vanishes at the rigid-path frequency and its mirror (and every copy shifted by
+    Omega_1), and tends to 1 deep below the axis, so g D winds as D does."""
+    w = st.rigid_path_frequencies(P, "mass")[0]
+    om1 = 2 * np.pi * P.v / P.L
+    g = st.deflation(P, "mass", np.array([w, -w, w + 3 * om1, 5.0 - 40j]))
+    assert_allclose(g[:3], 0.0, atol=1e-12)
+    assert abs(g[3] - 1) < 1e-5                     # e^{-40 T} with T = 0.32 s
+    assert_allclose(st.deflation(P.replace(k_c=np.inf), "mass", [5.0 - 1j]), [1.0])
+
+
+def test_free_vibration_numerics_sample_the_harmonics_and_cover_the_window():
+    from pviaduct_lite.model.parameters import ParameterError
+    from pviaduct_lite.periodic.crossing_stability import (StabilitySetting,
+                                                           free_vibration_numerics)
+    for N, dte in ((30, 2), (15, 4), (25, 2), (60, 1), (5, 12)):
+        q = free_vibration_numerics(P, N, 85.0)
+        assert (q.n_harmonics, q.dt_elements) == (N, dte)
+        dt = dte * P.L / P.n_beam / P.v
+        assert q.n_freq % 2 == 1 and 85.0 <= q.n_freq * dt < 85.0 + 2 * dt
+    with pytest.raises(ParameterError, match="n_harmonics = 61 is outside"):
+        free_vibration_numerics(P, 61, 85.0)
+    for bad in ({"eps": 0.0}, {"eps": -1.0}, {"window": 0.0}, {"n_points": 4},
+                {"count_harmonics": 0}):
+        with pytest.raises(ParameterError, match=f"{next(iter(bad))} = "):
+            StabilitySetting(**bad)
+
+
+def test_the_mode_is_the_null_vector_of_the_interaction_matrix():
+    """At a root found on the tiny model the force coefficients f solve A f = 0 to the
+    root's tolerance (|A f| / |A| below 1e-5 against 1 for a random vector)."""
+    from pviaduct_lite.periodic.crossing_stability import crossing_stability
+    from pviaduct_lite.periodic.interaction import interaction_matrix
+    from pviaduct_lite.periodic.sampling import path_frequencies
+
+    tiny = Parameters.paper().replace(**{**CHECK_DEFAULTS, "n_beam": 12, "n_pier": 4,
+                                         "n_harmonics": 3, "k_c": 1e8, "v": 130.0})
+    r = crossing_stability(tiny, "out", models=("mass",))["mass"]
+    assert r.verdict == "unstable", r.reason
+    fv = st.FreeVibration.build(tiny, "out")
+    om, f = fv.mode("mass", r.sigma)
+    assert_allclose(om, path_frequencies(fv.j, tiny.v, tiny.L) + r.sigma)
+    A = interaction_matrix(tiny, "mass", fv.coefficients(r.sigma), om)
+    assert np.linalg.norm(A @ f) < 1e-5 * np.linalg.norm(A, 2)
+    rand = np.random.default_rng(0).normal(size=len(f))
+    assert np.linalg.norm(A @ rand) > 1e-2 * np.linalg.norm(A, 2) * np.linalg.norm(rand)

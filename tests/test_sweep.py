@@ -60,6 +60,16 @@ def _same(a, b) -> bool:
     return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
 
 
+def _finite_where_defined(ds, q: str) -> bool:
+    """Every value of ``q`` finite, except the frequency of a stable crossing's free
+    vibration, which is NaN by definition (there is no growing motion)."""
+    v = np.asarray(ds[q].values, float)
+    if q.startswith("frequency_"):
+        stable = np.asarray(ds["stable_" + q[len("frequency_"):]].values, float)
+        return bool((np.isnan(v) == (stable != 0)).all())
+    return bool(np.isfinite(v).all())
+
+
 def _cache_files(out: Path) -> list[Path]:
     return sorted(f for f in (out / "points").glob("*.json") if not f.name.startswith("."))
 
@@ -117,7 +127,7 @@ def test_grid_is_complete_and_labelled(first):
         for q, (unit, _) in quantity_names().items():
             assert ds[q].dims == tuple(GRID)
             assert ds[q].attrs["units"] == unit
-            assert np.isfinite(ds[q].values).all(), q      # theta_s != 0: nothing NaN
+            assert _finite_where_defined(ds, q), q      # theta_s != 0: nothing NaN
         assert int(ds["failed"].sum()) == 0
         assert json.loads(ds.attrs["failures"]) == []
         assert ds.attrs["numerics_hash"] == numerics_hash()
@@ -130,7 +140,8 @@ def test_grid_is_complete_and_labelled(first):
     d = json.loads(next(iter(_cache_files(out))).read_text())
     c = {k: d["parameters"][k] for k in GRID}
     got = r.dataset.sel(c)
-    assert all(got[q].item() == d["values"][q] for q in quantity_names())
+    assert all(_same(got[q].item(), np.nan if d["values"][q] is None else d["values"][q])
+               for q in quantity_names())
 
 
 def test_second_run_computes_nothing(first, client):
@@ -195,7 +206,9 @@ def test_failed_point_is_reported_and_others_complete(client, tmp_path):
         assert json.loads(ds.attrs["failures"]) == [{"coords": f.coords, "error": f.error}]
         for q in quantity_names():
             v = ds[q].values[:, 0]
-            assert math.isnan(v[1]) and np.isfinite(v[[0, 2]]).all(), q
+            d0, d1 = ds[q].dims
+            assert math.isnan(v[1]), q
+            assert _finite_where_defined(ds.isel({d0: [0, 2], d1: [0]}), q), q
     # the failed point is not cached: a rerun without the failure computes it alone
     # (on the same client, whose scheduler has just seen the same task fail)
     assert len(_cache_files(tmp_path)) == 2
@@ -204,7 +217,7 @@ def test_failed_point_is_reported_and_others_complete(client, tmp_path):
     assert (again.computed, again.cached, again.failures) == (1, 2, [])
     assert int(again.dataset["failed"].sum()) == 0
     for q in quantity_names():
-        assert np.isfinite(again.dataset[q].values).all(), q
+        assert _finite_where_defined(again.dataset, q), q
         assert _same(again.dataset[q].values[[0, 2]], r.dataset[q].values[[0, 2]])
 
 
@@ -240,6 +253,7 @@ import json, sys
 from pviaduct_lite.studies.claims import (Numerics, claim_point, claim_quantities,
                                   harmonic_check)
 from pviaduct_lite.studies.example import run_example
+from pviaduct_lite.studies.stability_map import stability_quantities
 from pviaduct_lite.model.parameters import Parameters
 base, points = json.loads(sys.argv[1])
 out = []
@@ -249,6 +263,7 @@ for c in points:
     ex = run_example(p.replace(include_weight=True), eps=0.3, path="integral",
                      acceleration=True)
     b = claim_quantities(ex, harmonic_check(ex, 2))
+    b.update(stability_quantities(p, path="integral"))
     out.append({k: repr(v) for k, v in a.items()})
     assert {k: repr(v) for k, v in b.items()} == out[-1]
 print(json.dumps(out))
@@ -270,12 +285,13 @@ def test_grid_equals_the_serial_point_bit_for_bit(client, tmp_path):
         for q in quantity_names():
             for got in (ds[q].sel(c).item(), r.dataset[q].sel(c).item()):
                 assert got == s[q] or (math.isnan(got) and math.isnan(s[q])), (c, q, got, s[q])
-            if math.isnan(s[q]):
+            if math.isnan(s[q]) and not q.startswith("frequency_"):
                 assert c["theta_s"] == 0.0, (c, q)
                 nan_at_0.add(q)
     ds.close()
     # exactly the out-of-plane ratios (and their dN checks) at theta_s = 0, and the
-    # frequency of the largest force harmonic where every harmonic vanishes
+    # frequency of the largest force harmonic where every harmonic vanishes (besides
+    # the stability's frequency of a stable crossing, NaN by definition at every point)
     ratios = {"force_ratio_mean", "force_ratio_rms", "force_ratio_max", "disp_ratio_mean",
               "disp_fraction_mass_higher", "force_variation_ratio", "disp_variation_ratio"}
     assert nan_at_0 == ({f"{q}_out" for q in ratios}
@@ -372,7 +388,7 @@ def test_killed_sweep_resumes_from_its_cache(client, tmp_path):
     r = sweep.run_sweep(base, grid, out, numerics=NUMERICS, client=client, progress=False)
     assert (r.cached, r.computed, r.failures) == (before, n - before, [])
     for q in quantity_names():
-        assert np.isfinite(r.dataset[q].values).all(), q
+        assert _finite_where_defined(r.dataset, q), q
     files = _cache_files(out)
     assert {f.stem for f in files} == set(keys)
     for f in files:
@@ -440,6 +456,6 @@ def test_wheel_worker_and_client_against_a_running_scheduler(client, wheel_env, 
     assert remote["f_s"].values.tolist() == grid["f_s"]
     assert int(remote["failed"].sum()) == 0
     for q in quantity_names():
-        assert np.isfinite(remote[q].values).all(), q
+        assert _finite_where_defined(remote, q), q
         assert _same(remote[q].values, local.dataset[q].values), q
     remote.close()

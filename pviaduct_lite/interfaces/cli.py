@@ -89,18 +89,18 @@ def cmd_timedomain(args: argparse.Namespace) -> dict:
 
 
 def cmd_stability(args: argparse.Namespace) -> dict:
-    """The least stable free vibration per vehicle and plane (periodic.stability)."""
-    from ..periodic.stability import FreeVibration, least_stable
+    """The least stable free vibration per vehicle and plane
+    (periodic.crossing_stability: counted at N/2, polished at N)."""
+    from ..periodic.crossing_stability import StabilitySetting, crossing_stability
 
     p = _params(args)
-    if not args.eps > 0:
-        raise ParameterError(f"--eps = {args.eps} must be > 0 (1/s): the depth below the "
-                             "real axis of the line the roots are counted under")
+    setting = StabilitySetting(eps=args.eps, window=args.window,
+                               count_window=args.count_window)
     out: dict[str, Any] = {"mass": {}, "mss": {}}
     for plane in (("in", "out") if args.plane == "both" else (args.plane,)):
-        fv = FreeVibration.build(p, plane, path=args.path)
-        for m in ("mass", "mss"):
-            out[m][plane] = least_stable(fv, m, eps=args.eps).as_dict()
+        for m, r in crossing_stability(p, plane, setting=setting, path=args.path).items():
+            out[m][plane] = r.as_dict()
+    out["setting"] = setting.as_dict()
     out["parameters"] = p.as_dict()
     return out
 
@@ -172,8 +172,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                              "vibration of each vehicle (growth per span)")
     st.add_argument("--plane", choices=["in", "out", "both"], default="both")
     st.add_argument("--eps", type=float, default=0.05,
-                    help="resolution, 1/s: growth slower than this is not told from decay "
-                         "(the window n_freq dt must be long against 1/eps)")
+                    help="resolution, 1/s: growth slower than this is not told from decay")
+    st.add_argument("--window", type=float, default=85.0,
+                    help="window n_freq dt of the polish at N, s (replaces n_freq here)")
+    st.add_argument("--count-window", type=float, default=43.0,
+                    help="window of the root count at N/2, s")
     st.add_argument("--path", choices=["samples", "integral"], default="integral",
                     help="path coefficients of the unit loads (chapter 6)")
     sw = sub.add_parser("sweep", help="the claim map's sweep on Dask (chapter 9): a labelled "

@@ -32,7 +32,7 @@ SI units (rad/s, 1/s, m, N).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -54,6 +54,7 @@ class FreeVibration:
     solver: MovingLoadCell
     j: NDArray
     path: str
+    _last: tuple = field(default=(), repr=False, compare=False)
 
     @classmethod
     def build(cls, p: Parameters, plane: str, path: str = "integral") -> "FreeVibration":
@@ -69,7 +70,11 @@ class FreeVibration:
     def coefficients(self, sigma: complex) -> NDArray:
         """c[j, k](sigma), m/N: coefficient k of the contact response to the growing unit
         load e^{i (sigma + Omega_j) tau} (eq. 3 on the line Im omega = Im sigma < 0)."""
-        return self.coefficients_on_line([sigma])[0]
+        if self._last and self._last[0] == complex(sigma):
+            return self._last[1]
+        c = self.coefficients_on_line([sigma])[0]
+        self._last = (complex(sigma), c)
+        return c
 
     def coefficients_on_line(self, sigmas) -> list[NDArray]:
         """c[j, k] at several sigma of one line Im sigma = -eps: one frequency integral,
@@ -96,18 +101,36 @@ class FreeVibration:
 
     def characteristic(self, model: str, sigma: complex) -> complex:
         """D(sigma) = det A(sigma) / det A_0(sigma) of the vehicle ``model``."""
-        return self.characteristics(model, [sigma])[0]
+        return self._determinant(model, self.coefficients(sigma), complex(sigma))
 
     def characteristics(self, model: str, sigmas) -> list[complex]:
         """D at several sigma of one line (:meth:`coefficients_on_line`)."""
-        out = []
+        return self.characteristics_of((model,), sigmas)[model]
+
+    def characteristics_of(self, models, sigmas) -> dict[str, list[complex]]:
+        """D of several vehicle models at the sigma of one line: the unit-load
+        coefficients do not depend on the vehicle, so one integral serves all."""
+        out: dict[str, list[complex]] = {m: [] for m in models}
         for z, c in zip(sigmas, self.coefficients_on_line(sigmas)):
-            om = path_frequencies(self.j, self.p.v, self.p.L) + complex(z)
-            A = interaction_matrix(self.p, model, c, om)
-            A0 = interaction_matrix(self.p, model, np.zeros((len(om), len(om))), om)
-            sign, logdet = np.linalg.slogdet(np.linalg.solve(A0, A))
-            out.append(complex(sign * np.exp(logdet)))
+            for m in models:
+                out[m].append(self._determinant(m, c, complex(z)))
         return out
+
+    def _determinant(self, model: str, c: NDArray, sigma: complex) -> complex:
+        om = path_frequencies(self.j, self.p.v, self.p.L) + sigma
+        A = interaction_matrix(self.p, model, c, om)
+        A0 = interaction_matrix(self.p, model, np.zeros((len(om), len(om))), om)
+        sign, logdet = np.linalg.slogdet(np.linalg.solve(A0, A))
+        return complex(sign * np.exp(logdet))
+
+    def mode(self, model: str, sigma: complex) -> tuple[NDArray, NDArray]:
+        """The free motion at a root sigma: the frequencies sigma + Omega_k (rad/s) the
+        vehicle feels and the force coefficients f_k (N, unit largest), the null vector
+        of A(sigma) (its right singular vector of the smallest singular value)."""
+        om = path_frequencies(self.j, self.p.v, self.p.L) + complex(sigma)
+        A = interaction_matrix(self.p, model, self.coefficients(sigma), om)
+        f = np.linalg.svd(A)[2][-1].conj()[:len(om)]
+        return om, f / np.abs(f).max()
 
 
 def characteristic(p: Parameters, plane: str, model: str, sigma: complex,
@@ -123,39 +146,90 @@ def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 33,
     1/s), by the argument principle over one period of Re sigma in [0, Omega_1): minus
     the winding of D along the line (the region below is on its right), the line deep
     below holding none.  The line is sampled at ``n_points`` and refined where the
-    phase of D turns by more than pi/4 between neighbours (up to ``max_points``, else
+    phase of D turns by more than pi/3 between neighbours (up to ``max_points``, else
     ValueError).  Returns (count, sigma on the line, D there)."""
+    out = windings(fv, (model,), eps, n_points, max_points)[model]
+    if isinstance(out, str):
+        raise ValueError(out)
+    return out
+
+
+def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
+             max_points: int = 400) -> dict:
+    """:func:`winding` of several vehicle models along one line, refined jointly (each
+    new point serves them all).  Per model (count, sigma, D), or the reason (str) why
+    its count is not decided."""
     if not eps > 0:
         raise ValueError(f"eps = {eps} must be > 0 (1/s)")
+    models = tuple(models)
     om1 = 2 * np.pi * fv.p.v / fv.p.L
     sr = list(np.linspace(0.0, om1, n_points))
-    d = list(fv.characteristics(model, [x - 1j * eps for x in sr]))
+    d = {m: list(x) for m, x in _on_line(fv, models, sr, eps).items()}
+    why: dict[str, str] = {}
     while True:
-        arr = np.array(d)
-        if not np.all(np.isfinite(arr)) or np.any(arr == 0):
-            raise ValueError(f"D vanishes or is not finite on the line Im sigma = -{eps:g}: "
-                             "a root lies on it within its resolution (move the line)")
-        steps = np.abs(np.angle(arr[1:] / arr[:-1]))
-        coarse = np.nonzero(steps > np.pi / 4)[0]
-        if not len(coarse):
+        coarse: set[int] = set()
+        for m in models:
+            if m in why:
+                continue
+            arr = np.array(d[m])
+            if not np.all(np.isfinite(arr)) or np.any(arr == 0):
+                why[m] = (f"D vanishes or is not finite on the line Im sigma = -{eps:g}: "
+                          "a root lies on it within its resolution (move the line)")
+                continue
+            steps = np.abs(np.angle(arr[1:] / arr[:-1]))
+            coarse.update(int(i) for i in np.nonzero(steps > np.pi / 3)[0])
+        if not coarse:
             break
         if len(sr) + len(coarse) > max_points:
-            raise ValueError(f"the phase of D along Im sigma = -{eps:g} is not resolved "
-                             f"with {max_points} points: a root lies within the line's "
-                             "resolution (move the line)")
-        mids = [0.5 * (sr[i] + sr[i + 1]) for i in coarse]
-        new = fv.characteristics(model, [x - 1j * eps for x in mids])
-        for i, x, dx in zip(coarse[::-1], mids[::-1], list(new)[::-1]):
-            sr.insert(i + 1, x)
-            d.insert(i + 1, dx)
-    d_arr = np.array(d)
-    turns = np.sum(np.angle(d_arr[1:] / d_arr[:-1])) / (2 * np.pi)
-    count = int(round(-turns))
-    if abs(turns + count) > 0.1:
-        raise ValueError(f"the winding {turns:.3f} along Im sigma = -{eps:g} is not an "
-                         "integer: D is not periodic in Re sigma to this truncation "
-                         "(raise n_harmonics)")
-    return count, np.array(sr) - 1j * eps, d_arr
+            for m in models:
+                why.setdefault(m, f"the phase of D along Im sigma = -{eps:g} is not "
+                                  f"resolved with {max_points} points: a root lies "
+                                  "within the line's resolution (move the line)")
+            break
+        idx = sorted(coarse)
+        mids = [0.5 * (sr[i] + sr[i + 1]) for i in idx]
+        new = _on_line(fv, models, mids, eps)
+        for n, i in enumerate(idx[::-1]):
+            sr.insert(i + 1, mids[len(idx) - 1 - n])
+            for m in models:
+                d[m].insert(i + 1, new[m][len(idx) - 1 - n])
+    out: dict = {}
+    for m in models:
+        if m in why:
+            out[m] = why[m]
+            continue
+        d_arr = np.array(d[m])
+        turns = np.sum(np.angle(d_arr[1:] / d_arr[:-1])) / (2 * np.pi)
+        count = int(round(-turns))
+        if abs(turns + count) > 0.1:
+            out[m] = (f"the winding {turns:.3f} along Im sigma = -{eps:g} is not an "
+                      "integer: D is not periodic in Re sigma to this truncation "
+                      "(raise n_harmonics)")
+            continue
+        out[m] = (count, np.array(sr) - 1j * eps, d_arr)
+    return out
+
+
+def _on_line(fv, models, re_sigma, eps) -> dict[str, list[complex]]:
+    """D of every model at sigma = re_sigma - i eps (one integral where fv shares it)."""
+    sig = np.asarray(re_sigma, float) - 1j * eps
+    d = fv.characteristics_of(models, list(sig))
+    return {m: list(np.asarray(d[m]) * deflation(fv.p, m, sig)) for m in models}
+
+
+def deflation(p: Parameters, model: str, sigma) -> NDArray:
+    """g(sigma) = prod_r (1 - e^{-i (sigma - p_r) T}) over the rigid-path frequencies
+    p_r and their mirrors -conj(p_r) (:func:`rigid_path_frequencies`): zero at every
+    p_r + n Omega_1, periodic in Re sigma, tending to 1 deep below the axis.  D has its
+    poles there (det A_0 = 0), on or above the real axis; g D has none, turns slower
+    along a line just below the axis, and winds as D does (g has no zero below)."""
+    T = p.L / p.v
+    sigma = np.asarray(sigma, complex)
+    g = np.ones_like(sigma)
+    for w in rigid_path_frequencies(p, model):
+        for q in (w, -np.conj(w)):
+            g = g * (1 - np.exp(-1j * (sigma - q) * T))
+    return g
 
 
 def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.3,
@@ -180,6 +254,28 @@ def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.
         if abs(dx) < tol * max(1.0, abs(new)):
             return new
     raise ValueError(f"Muller's iteration from {sigma0:.6g} did not converge in {max_iter} steps")
+
+
+def secant_root(fv: FreeVibration, model: str, sigma0: complex, h: float,
+                tol: float = 1e-6, max_iter: int = 12) -> complex:
+    """A root of D near a good estimate ``sigma0`` by the secant method from sigma0 and
+    sigma0 + h (two evaluations fewer than Muller's start: the polish of a root found
+    at a coarser truncation); ValueError if it does not converge or leaves the lower
+    half-plane."""
+    x0, x1 = complex(sigma0), complex(sigma0) + h
+    f0, f1 = fv.characteristic(model, x0), fv.characteristic(model, x1)
+    for _ in range(max_iter):
+        if f1 == f0:
+            return x1
+        x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
+        if not x2.imag < 0:
+            raise ValueError(f"the secant iteration from {sigma0:.6g} left the lower "
+                             f"half-plane ({x2:.6g}): no growing root there")
+        if abs(x2 - x1) < tol * max(1.0, abs(x2)):
+            return x1              # evaluated (its coefficients kept), within tol of x2
+        x0, f0, x1, f1 = x1, f1, x2, fv.characteristic(model, x2)
+    raise ValueError(f"the secant iteration from {sigma0:.6g} did not converge in "
+                     f"{max_iter} steps")
 
 
 def multiplier(p: Parameters, sigma: complex) -> float:
@@ -249,38 +345,85 @@ class LeastStable:
                 "reason": self.reason}
 
 
-def least_stable(fv: FreeVibration, model: str, eps: float = 0.05,
-                 n_points: int = 33) -> LeastStable:
-    """Count the roots below Im sigma = -``eps`` (:func:`winding`) and reach them by
-    Muller's iteration from the line's local minima of |D| and from the vehicle's
-    rigid-path frequencies moved into the period (both put ``2 eps`` below the axis).
-    ``eps`` is the resolution: a slower growth (multiplier below e^{eps T} per span) is
-    not told from decay; the window n_freq dt must be long against 1 / eps."""
-    try:
-        count, sig, d = winding(fv, model, eps, n_points)
-    except ValueError as err:          # a root on the line, or D not periodic
+def least_stable(fv: FreeVibration, model: str, eps: float = 0.05, n_points: int = 33,
+                 polish: FreeVibration | None = None) -> LeastStable:
+    """:func:`least_stable_of` for one vehicle model."""
+    return least_stable_of(fv, (model,), eps, n_points, polish)[model]
+
+
+def least_stable_of(fv: FreeVibration, models, eps: float = 0.05, n_points: int = 33,
+                    polish: FreeVibration | None = None) -> dict[str, LeastStable]:
+    """Count the roots below Im sigma = -``eps`` (:func:`windings`, one line for all
+    ``models``) and reach them by Muller's iteration from the line's local minima of
+    |D| (deepest first) and from the vehicle's rigid-path frequencies moved into the
+    period (put ``2 eps`` below the axis), until the counted number is reached.  With
+    ``polish`` (a FreeVibration of the same viaduct at finer numerics) the least stable
+    root is then refined there, and the verdict is that of the polished root: a
+    growth it puts at or under ``eps`` is 'undecided' (the two truncations disagree
+    about a root within the line's resolution).  ``eps`` is the resolution: a slower
+    growth (multiplier below e^{eps T} per span) is not told from decay."""
+    lines = windings(fv, models, eps, n_points)
+    return {m: _verdict(fv, m, eps, n_points, lines[m], polish) for m in models}
+
+
+def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
+    if isinstance(line, str):          # a root on the line, or D not periodic
         return LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, eps, [],
-                           reason=str(err))
+                           reason=line)
+    count, sig, d = line
     if count == 0:
         return LeastStable("stable", None, 0.0, 1.0, float("nan"), 0, eps, [])
-    om1 = 2 * np.pi * fv.p.v / fv.p.L
-    a = np.abs(d)
-    minima = [sig[i].real for i in range(len(a))
-              if a[i] <= a[i - 1] and a[i] <= a[(i + 1) % len(a)]]
-    rigid = [w.real % om1 for w in rigid_path_frequencies(fv.p, model)]
-    roots: list[complex] = []
-    for r in minima + rigid + [om1 - x for x in rigid]:
-        try:
-            root = refine_root(fv, model, complex(r, -2 * eps), step=0.1 * om1 / n_points)
-        except ValueError:
-            continue
-        root = complex(root.real % om1, root.imag)
-        if root.imag < -eps and not any(abs(root - q) < 1e-6 * om1 for q in roots):
-            roots.append(root)
+    roots = _reach(fv, model, eps, n_points, count, sig, d)
     if not roots:
         return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps, [],
                            reason=f"{count} root(s) counted below Im sigma = -{eps:g} "
                                   "that no Muller iteration reached")
     best = min(roots, key=lambda z: z.imag)
+    final = fv if polish is None else polish
+    if polish is not None:
+        try:
+            best = secant_root(polish, model, best, h=0.02 * max(abs(best.imag), eps))
+        except ValueError as err:
+            return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps,
+                               roots, reason=f"the root {best:.6g} counted at N = "
+                               f"{fv.p.n_harmonics} is not found at N = "
+                               f"{polish.p.n_harmonics}: {err}")
+        if not -best.imag > eps:
+            return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps,
+                               roots, reason=f"the root counted below Im sigma = -{eps:g} "
+                               f"lies at {best:.6g} at N = {polish.p.n_harmonics}: within "
+                               "the line's resolution")
+    om, f = final.mode(model, best)
+    k = int(np.argmax(np.abs(f)))
+    om1 = 2 * np.pi * fv.p.v / fv.p.L
     return LeastStable("unstable", best, float(-best.imag), multiplier(fv.p, best),
-                       float(best.real / (2 * np.pi)), count, eps, roots)
+                       float(abs(om[k].real) / (2 * np.pi)), count, eps,
+                       [complex(z.real % om1, z.imag) for z in roots])
+
+
+def _reach(fv, model, eps, n_points, count, sig, d) -> list[complex]:
+    """Up to ``count`` distinct roots below the line, by Muller from the seeds."""
+    om1 = 2 * np.pi * fv.p.v / fv.p.L
+    a = np.abs(d)
+    minima = sorted((i for i in range(len(a) - 1)
+                     if a[i] <= a[i - 1] and a[i] <= a[(i + 1) % len(a)]),
+                    key=lambda i: a[i])
+    rigid = [w.real % om1 for w in rigid_path_frequencies(fv.p, model)]
+    roots: list[complex] = []
+    for r in [sig[i].real for i in minima] + rigid + [om1 - x for x in rigid]:
+        if len(roots) >= count:
+            break
+        try:
+            root = refine_root(fv, model, complex(r, -2 * eps),
+                               step=0.1 * om1 / n_points, tol=1e-5)
+        except ValueError:
+            continue
+        root = complex(root.real % om1, root.imag)
+        if root.imag < -eps and not any(abs(root - q) < 1e-4 * om1 for q in roots):
+            roots.append(root)
+            # the mirror -conj(root) of a real system (exact where the harmonics are
+            # symmetric, to the truncation's asymmetry where 2N = n_s): same growth
+            mirror = complex(-root.real % om1, root.imag)
+            if len(roots) < count and abs(mirror - root) > 1e-4 * om1:
+                roots.append(mirror)
+    return roots

@@ -48,6 +48,7 @@ from .example import Example, model_comparison, run_example
 from ..model.parameters import ParameterError, Parameters
 from ..model.planes import DOF_NAMES, PLANES, TRANSVERSE
 from ..periodic.sampling import harmonics_for, sampling
+from .stability_map import stability_names, stability_quantities
 
 
 @dataclass(frozen=True)
@@ -168,6 +169,7 @@ def quantity_names() -> dict[str, tuple[str, str]]:
     """Every reported quantity: name -> (SI unit, meaning), in a fixed order."""
     out = {f"{n}_{plane}": u for plane in PLANES for n, u in PLANE_QUANTITIES.items()}
     out.update(IN_PLANE_QUANTITIES)
+    out.update(stability_names())
     return out
 
 
@@ -317,12 +319,17 @@ def claim_point(p: Parameters, numerics: Numerics = CONVERGED_NUMERICS) -> dict[
     """One point of the claim map: the quantities of :func:`quantity_names` (floats, SI).
 
     A pure function of ``p`` and ``numerics``: the run is ``run_example`` with the
-    weight included and the deck acceleration, exactly as a serial call would make it.
+    weight included and the deck acceleration, exactly as a serial call would make it,
+    and the crossing's stability per vehicle and plane
+    (:func:`~pviaduct_lite.studies.stability_map.stability_quantities`, which the
+    wave does not change: one verdict per vehicle data and speed in a process).
     """
     check_point(p, numerics)
     ex = run_example(p.replace(include_weight=True), eps=numerics.eps, path=numerics.path,
                      acceleration=True)
-    return claim_quantities(ex, harmonic_check(ex, numerics.lower_n(p.n_harmonics)))
+    out = claim_quantities(ex, harmonic_check(ex, numerics.lower_n(p.n_harmonics)))
+    out.update(stability_quantities(p, path=numerics.path))
+    return out
 
 
 # ------------------------------------------------------- the map's explanations

@@ -1,0 +1,120 @@
+"""Where a steady crossing exists: the stability verdict per vehicle and plane (issue 17).
+
+The root search of :mod:`~pviaduct_lite.periodic.stability` in two stages, because one
+evaluation of the characteristic function D costs a frequency integral and its cost
+grows as (window) x N^3 (n_freq = window / dt, 2N + 1 harmonics, 2N samples per span):
+
+1. *Count* the roots below the line Im sigma = -eps at a coarse setting: N_c = N / 2
+   harmonics and a window of ``count_window`` seconds.  The count is topological (the
+   winding of D), so it stands a few per cent of error in D wherever D stays away from
+   zero on the line; where it does not the line is refined, and where refinement does
+   not resolve it the verdict is 'undecided'.  Muller's iteration reaches the counted
+   roots at the same setting.
+2. *Polish* the least stable root at the user's N (``n_harmonics``, the paper's 30)
+   and a window of ``window`` seconds: the growth rate, the multiplier and the
+   frequency reported are those.
+
+Both vehicle models share every integral (the unit-load coefficients do not depend
+on the vehicle).  The window replaces ``n_freq`` here: the forced response's window
+(320 s at the paper's n_freq) is longer than a free vibration growing faster than
+eps needs; the book's stability chapter studies both settings' convergence.
+
+SI units: s, 1/s, rad/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from ..model.parameters import ParameterError, Parameters
+from ..model.planes import check_plane
+from .stability import FreeVibration, LeastStable, least_stable_of
+
+MODELS = ("mass", "mss")
+
+#: why a rigid contact gets no verdict (the stability chapter shows it)
+RIGID_REASON = ("a rigid contact (k_c = inf): the body in contact rides the beam, and "
+                "M omega_k^2 c[k, k] grows along the harmonics (the beam's local "
+                "receptance falls only as omega^-3/2), so the truncated Hill determinant "
+                "has no limit in N; the joint's step would need an impulse.  Decide it "
+                "with the wheel's contact spring k_c")
+
+
+@dataclass(frozen=True)
+class StabilitySetting:
+    """Numerics of the verdict (SI).
+
+    eps : float
+        Depth of the counting line below the real axis, 1/s: growth slower than eps
+        (a multiplier below e^{eps L / v} per span) is not told from decay.
+    n_points : int
+        Initial samples of the counting line over one period Omega_1 = 2 pi v / L.
+    count_window, window : float
+        The frequency integral's window n_freq dt, s, of the count and of the polish.
+    count_harmonics : int or None
+        N of the count (None: half the polish's N, at least 5).
+    """
+
+    eps: float = 0.05
+    n_points: int = 24
+    count_window: float = 43.0
+    window: float = 85.0
+    count_harmonics: int | None = None
+
+    def __post_init__(self) -> None:
+        if not (self.eps > 0 and math.isfinite(self.eps)):
+            raise ParameterError(f"eps = {self.eps} is outside the allowed range "
+                                 "0 < eps < inf (1/s)")
+        if self.n_points < 8:
+            raise ParameterError(f"n_points = {self.n_points} is outside the allowed "
+                                 "range n_points >= 8")
+        for name in ("count_window", "window"):
+            if not getattr(self, name) > 0:
+                raise ParameterError(f"{name} = {getattr(self, name)} is outside the "
+                                     "allowed range 0 < window (s)")
+        if self.count_harmonics is not None and self.count_harmonics < 1:
+            raise ParameterError(f"count_harmonics = {self.count_harmonics} is outside "
+                                 "the allowed range count_harmonics >= 1")
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def free_vibration_numerics(p: Parameters, n_harmonics: int, window: float) -> Parameters:
+    """``p`` with the numerics of a free-vibration integral: N = ``n_harmonics`` on the
+    coarsest sampling that holds them (dt_elements the largest divisor of n_beam with
+    n_beam / dt_elements >= 2N samples per span) and n_freq the odd number of points
+    whose window n_freq dt is at least ``window`` seconds."""
+    N = int(n_harmonics)
+    if not 1 <= 2 * N <= p.n_beam:
+        raise ParameterError(f"n_harmonics = {N} is outside the allowed range "
+                             f"1 <= n_harmonics <= n_beam / 2 = {p.n_beam // 2}")
+    dte = max(d for d in range(1, p.n_beam + 1)
+              if p.n_beam % d == 0 and p.n_beam // d >= 2 * N)
+    dt = dte * (p.L / p.n_beam) / p.v
+    n = max(int(math.ceil(window / dt)), 2 * (p.n_beam // dte) + 1)
+    n += 1 - n % 2
+    return p.replace(n_harmonics=N, dt_elements=dte, n_freq=n)
+
+
+def crossing_stability(p: Parameters, plane: str, models=MODELS,
+                       setting: StabilitySetting | None = None,
+                       path: str = "integral") -> dict[str, LeastStable]:
+    """The least stable free vibration of each vehicle model in ``plane`` (the two
+    stages of the module doc): {model: LeastStable}."""
+    check_plane(plane)
+    setting = StabilitySetting() if setting is None else setting
+    models = tuple(models)
+    bad = [m for m in models if m not in MODELS]
+    if bad:
+        raise ValueError(f"model = {bad[0]!r}; use one of {MODELS}")
+    if not math.isfinite(p.k_c):
+        return {m: LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, setting.eps,
+                               [], reason=RIGID_REASON) for m in models}
+    N = p.n_harmonics
+    Nc = setting.count_harmonics or max(5, N // 2)
+    coarse = FreeVibration.build(free_vibration_numerics(p, min(Nc, N), setting.count_window),
+                                 plane, path)
+    fine = FreeVibration.build(free_vibration_numerics(p, N, setting.window), plane, path)
+    return least_stable_of(coarse, models, setting.eps, setting.n_points, polish=fine)
