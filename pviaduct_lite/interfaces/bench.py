@@ -1,5 +1,5 @@
 """Benchmark: ``python -m pviaduct_lite.interfaces.bench [--repeat N] [--skip-example] [--skip-time-domain]
-[--skip-sweep]``.
+[--skip-sweep] [--skip-stability]``.
 
 Measures, on this machine:
 
@@ -23,6 +23,8 @@ Measures, on this machine:
    in a fresh process, points per second with 1 and 2 LocalCluster workers, the
    cluster start, the cache-hit cost of a rerun and each worker's peak memory
    (``bench_output/bench_sweep.png``).
+6. the stability verdict per plane, by stage (:mod:`~pviaduct_lite.interfaces.bench_stability`,
+   ``bench_output/bench_stability.png``).
 
 Writes ``bench_output/bench.json`` and ``bench_output/bench.png``.
 """
@@ -380,6 +382,8 @@ def main() -> None:
                     help="skip the time-domain check's cost")
     ap.add_argument("--skip-sweep", action="store_true",
                     help="skip the sweep engine's cost (Dask LocalCluster, ~1-2 min)")
+    ap.add_argument("--skip-stability", action="store_true", help="skip the stability "
+                    "verdict's cost (bench_stability.py, ~1 min)")
     ap.add_argument("--out", default="bench_output", metavar="DIR",
                     help="folder of bench.json and the figures (default bench_output/ "
                          "under the working directory)")
@@ -392,6 +396,9 @@ def main() -> None:
         result["time_domain"] = time_domain_cost()
     if not args.skip_sweep:
         result["sweep"] = sweep_cost()
+    if not args.skip_stability:          # prints its own lines, writes its figure
+        from .bench_stability import main as stability_main
+        result["stability"] = stability_main(["--out", args.out])
     d = output_dir(args.out)
     (d / "bench.json").write_text(json.dumps(result, indent=1))
     plot(result, d / "bench.png")

@@ -171,12 +171,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="where a steady crossing exists: the least stable free "
                              "vibration of each vehicle (growth per span)")
     st.add_argument("--plane", choices=["in", "out", "both"], default="both")
-    st.add_argument("--eps", type=float, default=0.05,
+    st.add_argument("--eps", type=float, default=0.1,
                     help="resolution, 1/s: growth slower than this is not told from decay")
     st.add_argument("--window", type=float, default=85.0,
-                    help="window n_freq dt of the polish at N, s (replaces n_freq here)")
-    st.add_argument("--count-window", type=float, default=43.0,
-                    help="window of the root count at N/2, s")
+                    help="window n_freq dt of the polish at N, s (replaces n_freq here; "
+                         ">= 6 / eps)")
+    st.add_argument("--count-window", type=float, default=64.0,
+                    help="window of the root count at N/2, s (>= 6 / eps)")
     st.add_argument("--path", choices=["samples", "integral"], default="integral",
                     help="path coefficients of the unit loads (chapter 6)")
     sw = sub.add_parser("sweep", help="the claim map's sweep on Dask (chapter 9): a labelled "

@@ -5,11 +5,13 @@ evaluation of the characteristic function D costs a frequency integral and its c
 grows as (window) x N^3 (n_freq = window / dt, 2N + 1 harmonics, 2N samples per span):
 
 1. *Count* the roots below the line Im sigma = -eps at a coarse setting: N_c = N / 2
-   harmonics and a window of ``count_window`` seconds.  The count is topological (the
+   harmonics and a window of ``count_window`` seconds (eps x window >= 6).  The count is topological (the
    winding of D), so it stands a few per cent of error in D wherever D stays away from
    zero on the line; where it does not the line is refined, and where refinement does
    not resolve it the verdict is 'undecided'.  Muller's iteration reaches the counted
-   roots at the same setting.
+   roots at the same setting.  Where this does not decide (a winding that is no
+   count, roots not reached, or not confirmed by the polish), the count is done again
+   at N.
 2. *Polish* the least stable root at the user's N (``n_harmonics``, the paper's 30)
    and a window of ``window`` seconds: the growth rate, the multiplier and the
    frequency reported are those.
@@ -33,6 +35,12 @@ from .stability import FreeVibration, LeastStable, least_stable_of
 
 MODELS = ("mass", "mss")
 
+#: the least eps x window (both in SI): the trapezoidal frequency sum's error near a
+#: wave damped by eps alone is of order e^(-eps window), 2e-3 here.  With eps = 0.05
+#: 1/s and a 43 s window (2.2) the paper's material gave a winding of +4 along the
+#: line, no count at all, where eps = 0.1 1/s and 64 s count none
+MIN_EPS_WINDOW = 6.0
+
 #: why a rigid contact gets no verdict (the stability chapter shows it)
 RIGID_REASON = ("a rigid contact (k_c = inf): the body in contact rides the beam, and "
                 "M omega_k^2 c[k, k] grows along the harmonics (the beam's local "
@@ -47,18 +55,20 @@ class StabilitySetting:
 
     eps : float
         Depth of the counting line below the real axis, 1/s: growth slower than eps
-        (a multiplier below e^{eps L / v} per span) is not told from decay.
+        (a multiplier below e^{eps L / v} per span, 1.032 at the paper's 100 m/s) is
+        not told from decay.
     n_points : int
         Initial samples of the counting line over one period Omega_1 = 2 pi v / L.
     count_window, window : float
-        The frequency integral's window n_freq dt, s, of the count and of the polish.
+        The frequency integral's window n_freq dt, s, of the count and of the polish;
+        each at least ``MIN_EPS_WINDOW`` / eps.
     count_harmonics : int or None
         N of the count (None: half the polish's N, at least 5).
     """
 
-    eps: float = 0.05
-    n_points: int = 24
-    count_window: float = 43.0
+    eps: float = 0.1
+    n_points: int = 16
+    count_window: float = 64.0
     window: float = 85.0
     count_harmonics: int | None = None
 
@@ -70,9 +80,13 @@ class StabilitySetting:
             raise ParameterError(f"n_points = {self.n_points} is outside the allowed "
                                  "range n_points >= 8")
         for name in ("count_window", "window"):
-            if not getattr(self, name) > 0:
-                raise ParameterError(f"{name} = {getattr(self, name)} is outside the "
-                                     "allowed range 0 < window (s)")
+            w = getattr(self, name)
+            if not (w > 0 and self.eps * w >= MIN_EPS_WINDOW):
+                raise ParameterError(
+                    f"{name} = {w} s is outside the allowed range {name} >= "
+                    f"{MIN_EPS_WINDOW:g} / eps = {MIN_EPS_WINDOW / self.eps:.4g} s: the "
+                    "frequency sum's error near a lightly damped wave is of order "
+                    "e^(-eps window), and the count needs it small")
         if self.count_harmonics is not None and self.count_harmonics < 1:
             raise ParameterError(f"count_harmonics = {self.count_harmonics} is outside "
                                  "the allowed range count_harmonics >= 1")
@@ -117,4 +131,17 @@ def crossing_stability(p: Parameters, plane: str, models=MODELS,
     coarse = FreeVibration.build(free_vibration_numerics(p, min(Nc, N), setting.count_window),
                                  plane, path)
     fine = FreeVibration.build(free_vibration_numerics(p, N, setting.window), plane, path)
-    return least_stable_of(coarse, models, setting.eps, setting.n_points, polish=fine)
+    out = least_stable_of(coarse, models, setting.eps, setting.n_points, polish=fine)
+    again = tuple(m for m, r in out.items() if r.verdict == "undecided")
+    if again and Nc < N:
+        # the count at N / 2 did not decide (a winding that is no count, roots not
+        # reached or not confirmed at N): count again at N, on the count's window
+        mid = FreeVibration.build(free_vibration_numerics(p, N, setting.count_window),
+                                  plane, path)
+        for m, r in least_stable_of(mid, again, setting.eps, setting.n_points,
+                                    polish=fine).items():
+            if r.verdict == "undecided":
+                r.reason = (f"counted at N = {Nc} and again at N = {N}: "
+                            f"{out[m].reason}; at N = {N}: {r.reason}")
+            out[m] = r
+    return out

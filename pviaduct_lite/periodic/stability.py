@@ -201,10 +201,10 @@ def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
         d_arr = np.array(d[m])
         turns = np.sum(np.angle(d_arr[1:] / d_arr[:-1])) / (2 * np.pi)
         count = int(round(-turns))
-        if abs(turns + count) > 0.1:
-            out[m] = (f"the winding {turns:.3f} along Im sigma = -{eps:g} is not an "
-                      "integer: D is not periodic in Re sigma to this truncation "
-                      "(raise n_harmonics)")
+        if abs(turns + count) > 0.1 or count < 0:
+            out[m] = (f"the winding {turns:.3f} along Im sigma = -{eps:g} is not a "
+                      "count (a non-negative integer): D is not periodic in Re sigma "
+                      "to this truncation (raise n_harmonics)")
             continue
         out[m] = (count, np.array(sr) - 1j * eps, d_arr)
     return out
@@ -232,10 +232,17 @@ def deflation(p: Parameters, model: str, sigma) -> NDArray:
     return g
 
 
+#: the fastest growth a root search follows (1/s): a multiplier e^{20 L / v} per span,
+#: far beyond any crossing's; an iterate below it has left the physics (its window
+#: e^{eps t} would overflow first)
+MAX_GROWTH = 20.0
+
+
 def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.3,
                 tol: float = 1e-8, max_iter: int = 30) -> complex:
     """A root of D near ``sigma0`` by Muller's method (D is analytic below the real
-    axis); raises ValueError if it does not converge or leaves the lower half-plane."""
+    axis); raises ValueError if it does not converge, leaves the lower half-plane or
+    goes deeper than :data:`MAX_GROWTH`."""
     x = [complex(sigma0) + step, complex(sigma0) - step, complex(sigma0) + 0.2j * step]
     f = [fv.characteristic(model, s) for s in x]
     for _ in range(max_iter):
@@ -250,6 +257,9 @@ def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.
         if not new.imag < 0:
             raise ValueError(f"Muller's iteration from {sigma0:.6g} left the lower half-plane "
                              f"({new:.6g}): no growing root there")
+        if -new.imag > MAX_GROWTH:
+            raise ValueError(f"Muller's iteration from {sigma0:.6g} went below "
+                             f"Im sigma = -{MAX_GROWTH:g} 1/s ({new:.6g})")
         x, f = [x[1], x[2], new], [f[1], f[2], fv.characteristic(model, new)]
         if abs(dx) < tol * max(1.0, abs(new)):
             return new
@@ -268,14 +278,25 @@ def secant_root(fv: FreeVibration, model: str, sigma0: complex, h: float,
         if f1 == f0:
             return x1
         x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
-        if not x2.imag < 0:
-            raise ValueError(f"the secant iteration from {sigma0:.6g} left the lower "
-                             f"half-plane ({x2:.6g}): no growing root there")
+        if not 0 < -x2.imag <= MAX_GROWTH:
+            raise ValueError(f"the secant iteration from {sigma0:.6g} left the range "
+                             f"-{MAX_GROWTH:g} <= Im sigma < 0 ({x2:.6g}): no growing "
+                             "root there")
         if abs(x2 - x1) < tol * max(1.0, abs(x2)):
             return x1              # evaluated (its coefficients kept), within tol of x2
         x0, f0, x1, f1 = x1, f1, x2, fv.characteristic(model, x2)
     raise ValueError(f"the secant iteration from {sigma0:.6g} did not converge in "
                      f"{max_iter} steps")
+
+
+def polish_root(fv: FreeVibration, model: str, sigma0: complex, scale: float) -> complex:
+    """A root of D near ``sigma0``, a root of a coarser setting: the secant method with
+    a step 0.02 ``scale`` (rad/s), and where it fails (D turning fast enough near the
+    root to throw the secant off) Muller's iteration from the same start."""
+    try:
+        return secant_root(fv, model, sigma0, h=0.02 * scale)
+    except ValueError:
+        return refine_root(fv, model, sigma0, step=0.1 * scale, tol=1e-6)
 
 
 def multiplier(p: Parameters, sigma: complex) -> float:
@@ -382,7 +403,7 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
     final = fv if polish is None else polish
     if polish is not None:
         try:
-            best = secant_root(polish, model, best, h=0.02 * max(abs(best.imag), eps))
+            best = polish_root(polish, model, best, scale=max(abs(best.imag), eps))
         except ValueError as err:
             return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps,
                                roots, reason=f"the root {best:.6g} counted at N = "

@@ -245,3 +245,32 @@ def claim_map(ax, da, x: str, y: str, threshold: float, label: str,
     cb = ax.figure.colorbar(m, ax=ax)
     cb.set_label(label)
     return m
+
+
+def mark_stability(ax, ds, x: str, plane: str, y: str | None = None) -> None:
+    """Mark on a claim-map panel the points whose crossing is not stable (chapter 10):
+    per vehicle, an open triangle (moving mass: up, MSS: down) where it is unstable and
+    a grey dot where the verdict is undecided (``stable_{model}_{plane}`` of the grid
+    ``ds``: 0 or NaN).  ``y`` None: a one-dimensional grid along ``x``, the marks at
+    the bottom of the axes."""
+    for m, marker, dx in (("mass", "^", -0.25), ("mss", "v", 0.25)):
+        s = ds[f"stable_{m}_{plane}"]
+        s = s.transpose(y, x) if y is not None else s
+        vals = np.asarray(s.values, float)
+        xs = np.asarray(ds[x].values, float)
+        for what, sel, style in (("unstable", vals == 0, dict(color="m", mfc="none")),
+                                 ("undecided", np.isnan(vals), dict(color="0.5"))):
+            if not sel.any():
+                continue
+            lab = (f"{'moving mass' if m == 'mass' else 'MSS'} {what} "
+                   f"({plane}-plane)")
+            if y is None:
+                ax.plot(xs[sel], np.zeros(int(sel.sum())), marker, ms=8, mew=1.5,
+                        transform=ax.get_xaxis_transform(), clip_on=False, label=lab,
+                        **style)
+            else:
+                yy, xx = np.nonzero(sel)
+                ys = np.asarray(ds[y].values, float)
+                step = (xs[1] - xs[0]) if len(xs) > 1 else 1.0
+                ax.plot(xs[xx] + dx * step * 0.4, ys[yy], marker, ms=8, mew=1.5,
+                        label=lab, **style)
