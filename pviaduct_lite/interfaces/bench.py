@@ -382,8 +382,7 @@ def main() -> None:
                     help="skip the time-domain check's cost")
     ap.add_argument("--skip-sweep", action="store_true",
                     help="skip the sweep engine's cost (Dask LocalCluster, ~1-2 min)")
-    ap.add_argument("--skip-stability", action="store_true", help="skip the stability "
-                    "verdict's cost (bench_stability.py, ~1 min)")
+    ap.add_argument("--skip-stability", action="store_true", help="skip the verdict's cost")
     ap.add_argument("--out", default="bench_output", metavar="DIR",
                     help="folder of bench.json and the figures (default bench_output/ "
                          "under the working directory)")

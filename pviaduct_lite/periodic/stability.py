@@ -1,5 +1,5 @@
 """The vehicle's free vibration on the infinite periodic viaduct: where a steady crossing
-exists (issue 17; the building blocks, not yet the map).
+exists (issue 17, chapter 10).
 
 Without the wave and the weight, eqs. 7-11 are homogeneous.  On the periodic viaduct a
 free vibration is a Floquet motion along the path: the force on the viaduct is
@@ -22,10 +22,14 @@ responses are analytic, and eq. 3 is evaluated on the line Im omega = Im sigma (
 exponential window of chapter 5, eps = -Im sigma, keeps the wavenumbers real).  A
 window of n_freq dt seconds resolves growth rates down to a few times 1 / (n_freq dt).
 
-:func:`characteristic` evaluates D; :func:`winding` counts its roots below a line
-Im sigma = -eps by the argument principle over one period Omega_1 of Re sigma (D is
-periodic in Re sigma up to the truncation in N); :func:`refine_root` polishes a root
-by Muller's method.
+:func:`characteristic` evaluates D; :func:`winding` (:func:`windings` for several
+vehicle models along one line) counts its roots below a line Im sigma = -eps by the
+argument principle over one period Omega_1 of Re sigma (D is periodic in Re sigma up to
+the truncation in N), with the rigid-path poles removed
+(:func:`~pviaduct_lite.periodic.rigid_path.deflation`);
+:func:`refine_root` (Muller), :func:`secant_root` and :func:`polish_root` reach a root;
+:func:`least_stable_of` turns the count and the roots into a verdict.  The verdict of a
+crossing, with its numerics, is :mod:`~pviaduct_lite.periodic.crossing_stability`.
 
 SI units (rad/s, 1/s, m, N).
 """
@@ -42,6 +46,7 @@ from .cell import build_cell
 from .frequency_integral import contact_responses
 from .interaction import interaction_matrix
 from .receptance import MovingLoadCell
+from .rigid_path import deflation, rigid_path_frequencies
 from .sampling import fourier_samples, harmonics_for, path_coefficients, path_frequencies, sampling
 
 
@@ -217,21 +222,6 @@ def _on_line(fv, models, re_sigma, eps) -> dict[str, list[complex]]:
     return {m: list(np.asarray(d[m]) * deflation(fv.p, m, sig)) for m in models}
 
 
-def deflation(p: Parameters, model: str, sigma) -> NDArray:
-    """g(sigma) = prod_r (1 - e^{-i (sigma - p_r) T}) over the rigid-path frequencies
-    p_r and their mirrors -conj(p_r) (:func:`rigid_path_frequencies`): zero at every
-    p_r + n Omega_1, periodic in Re sigma, tending to 1 deep below the axis.  D has its
-    poles there (det A_0 = 0), on or above the real axis; g D has none, turns slower
-    along a line just below the axis, and winds as D does (g has no zero below)."""
-    T = p.L / p.v
-    sigma = np.asarray(sigma, complex)
-    g = np.ones_like(sigma)
-    for w in rigid_path_frequencies(p, model):
-        for q in (w, -np.conj(w)):
-            g = g * (1 - np.exp(-1j * (sigma - q) * T))
-    return g
-
-
 #: the fastest growth a root search follows (1/s): a multiplier e^{20 L / v} per span,
 #: far beyond any crossing's; an iterate below it has left the physics (its window
 #: e^{eps t} would overflow first)
@@ -302,30 +292,6 @@ def polish_root(fv: FreeVibration, model: str, sigma0: complex, scale: float) ->
 def multiplier(p: Parameters, sigma: complex) -> float:
     """|e^{i sigma T}| = e^{-Im sigma L / v}: the growth of the free motion per span."""
     return float(np.exp(-complex(sigma).imag * p.L / p.v))
-
-
-def rigid_path_frequencies(p: Parameters, model: str) -> NDArray:
-    """The vehicle's own complex frequencies on a rigid path (rad/s, Re >= 0): the roots
-    of det A_0 for one harmonic.  Moving mass on the contact spring: sqrt(k_c / M).
-    MSS: with a = 1 - M_w w^2 / k_c, b = M_v w^2 / k_c and the suspension compliance
-    C(w) = 1/k_I + 1/(k_II + i eta_v w), a (1 - M_v w^2 C) - b = 0, times
-    k_I (k_II + i eta_v w) a polynomial of degree 5 in w (roots above the axis with a
-    damper: free vibrations that decay).  A rigid contact (k_c = inf) leaves the moving
-    mass none and the MSS its body on the suspension."""
-    if model not in ("mass", "mss"):
-        raise ValueError(f"model = {model!r}; use 'mass' or 'mss'")
-    rigid = not np.isfinite(p.k_c)         # the body in contact rides the path
-    if model == "mass":
-        return np.array([], complex) if rigid else np.array([np.sqrt(p.k_c / p.M) + 0j])
-    P = np.polynomial.Polynomial
-    w = P([0.0, 1.0])
-    a = P([1.0]) if rigid else 1 - p.M_w * w**2 / p.k_c
-    b = P([0.0]) if rigid else p.M_v * w**2 / p.k_c
-    s = p.k_II + 1j * p.eta_v * w                       # k_II + i eta_v w
-    poly = a * (p.k_I * s - p.M_v * w**2 * (p.k_I + s)) - b * p.k_I * s
-    roots = poly.roots()
-    roots = roots[np.abs(roots) > 1e-9 * np.abs(roots).max()]
-    return np.sort_complex(roots[roots.real > 0])
 
 
 @dataclass
