@@ -53,9 +53,12 @@ SMOKE = {
     # point, the k_c* boundary (1e8 below it, 1e10 above) and the broadside joint step
     "09_claim_map": {"n_f": 2, "n_theta": 2, "n_v": 2, "n_kc": 2, "paper_beside": False},
     # the stability chapter's checks at their size (the kicked runs' 40 spans with their
-    # zones, the map holding the time-domain points); no map of the paper's material,
-    # two truncations and the two longest windows
-    "10_stability": {"N_values": [15, 30], "windows": [85.0, 128.0], "paper_map": False},
+    # zones) at one unstable and one stable point of the map, which holds them; no map
+    # of the paper's material, two truncations and the two longest windows
+    "10_stability": {"N_values": [15, 30], "windows": [85.0, 128.0], "paper_map": False,
+                     "map_v": [80.0, 100.0], "map_kc": [3e8],
+                     "td_points": [["out", 3e8, 100.0, ["mass", "mss"]],
+                                   ["out", 3e8, 80.0, ["mass"]]]},
 }
 
 

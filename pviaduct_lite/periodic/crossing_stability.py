@@ -5,9 +5,9 @@ evaluation of the characteristic function D costs a frequency integral and its c
 grows as (window) x N^3 (n_freq = window / dt, 2N + 1 harmonics, 2N samples per span):
 
 1. *Count* the roots below the line Im sigma = -eps at a coarse setting: N_c = N / 2
-   harmonics and a window of ``count_window`` seconds (eps x window >= 6).  The count is topological (the
-   winding of D), so it stands a few per cent of error in D wherever D stays away from
-   zero on the line; where it does not the line is refined, and where refinement does
+   harmonics and a window of ``count_window`` seconds (eps x window >= 6).  The count
+   is topological (the winding of D), so it stands a few per cent of error in D
+   wherever D stays away from zero on the line; where it does not the line is refined, and where refinement does
    not resolve it the verdict is 'undecided'.  Muller's iteration reaches the counted
    roots at the same setting.  Where this does not decide (a winding that is no
    count, roots not reached, or not confirmed by the polish), the count is done again
@@ -37,8 +37,9 @@ MODELS = ("mass", "mss")
 
 #: the least eps x window (both in SI): the trapezoidal frequency sum's error near a
 #: wave damped by eps alone is of order e^(-eps window), 2e-3 here.  With eps = 0.05
-#: 1/s and a 43 s window (2.2) the paper's material gave a winding of +4 along the
-#: line, no count at all, where eps = 0.1 1/s and 64 s count none
+#: 1/s and a 43 s window (2.1) the paper's material at 3e8 N/m counted no root at
+#: 100 m/s, where eps = 0.1 1/s and 64 s count the pair that the polish confirms
+#: (growth 0.16 1/s), and wound +4 times (no count at all) at 80 m/s
 MIN_EPS_WINDOW = 6.0
 
 #: why a rigid contact gets no verdict (the stability chapter shows it)

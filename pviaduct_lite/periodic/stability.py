@@ -209,7 +209,8 @@ def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
         if abs(turns + count) > 0.1 or count < 0:
             out[m] = (f"the winding {turns:.3f} along Im sigma = -{eps:g} is not a "
                       "count (a non-negative integer): D is not periodic in Re sigma "
-                      "to this truncation (raise n_harmonics)")
+                      "at this truncation, or the frequency sum is not converged on "
+                      "the line (raise n_harmonics, or the window against 1 / eps)")
             continue
         out[m] = (count, np.array(sr) - 1j * eps, d_arr)
     return out
@@ -223,8 +224,8 @@ def _on_line(fv, models, re_sigma, eps) -> dict[str, list[complex]]:
 
 
 #: the fastest growth a root search follows (1/s): a multiplier e^{20 L / v} per span,
-#: far beyond any crossing's; an iterate below it has left the physics (its window
-#: e^{eps t} would overflow first)
+#: far beyond any crossing's; an iterate below it has left the physics (and further
+#: down the window's factor e^{eps t} overflows)
 MAX_GROWTH = 20.0
 
 

@@ -58,12 +58,15 @@ class Numerics:
     eps: exponential window of the frequency integral (1/s, chapter 5); path: the
     path rule ('integral', confirmed by chapter 8, or the paper's 'samples');
     check_harmonics: the lower N whose results give the ``dN_*`` convergence check
-    (None: 2N/3 rounded down, 20 for the paper's N = 30).
+    (None: 2N/3 rounded down, 20 for the paper's N = 30); stability: whether a point
+    also holds the crossing's stability (chapter 10; a map over the wave alone has one
+    verdict for all its points, and may take it from one stability point instead).
     """
 
     eps: float = 0.3
     path: str = "integral"
     check_harmonics: int | None = None
+    stability: bool = True
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.eps) and self.eps >= 0):
@@ -165,11 +168,14 @@ IN_PLANE_QUANTITIES: dict[str, tuple[str, str]] = {
 }
 
 
-def quantity_names() -> dict[str, tuple[str, str]]:
-    """Every reported quantity: name -> (SI unit, meaning), in a fixed order."""
+def quantity_names(stability: bool = True) -> dict[str, tuple[str, str]]:
+    """Every reported quantity: name -> (SI unit, meaning), in a fixed order; the
+    stability's (:func:`~pviaduct_lite.studies.stability_map.stability_names`) unless
+    ``stability`` is False (a point of ``Numerics(stability=False)``)."""
     out = {f"{n}_{plane}": u for plane in PLANES for n, u in PLANE_QUANTITIES.items()}
     out.update(IN_PLANE_QUANTITIES)
-    out.update(stability_names())
+    if stability:
+        out.update(stability_names())
     return out
 
 
@@ -328,7 +334,8 @@ def claim_point(p: Parameters, numerics: Numerics = CONVERGED_NUMERICS) -> dict[
     ex = run_example(p.replace(include_weight=True), eps=numerics.eps, path=numerics.path,
                      acceleration=True)
     out = claim_quantities(ex, harmonic_check(ex, numerics.lower_n(p.n_harmonics)))
-    out.update(stability_quantities(p, path=numerics.path))
+    if numerics.stability:
+        out.update(stability_quantities(p, path=numerics.path))
     return out
 
 

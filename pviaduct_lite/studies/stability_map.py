@@ -25,7 +25,9 @@ STABILITY_QUANTITIES: dict[str, tuple[str, str]] = {
 }
 
 #: the fields the verdict is independent of, set to the paper's values in the memo key
-_IRRELEVANT = ("f_s", "theta_s", "Gamma_a", "xi0", "include_weight")
+#: (the frequency grid is the verdict's own: free_vibration_numerics)
+_IRRELEVANT = ("f_s", "theta_s", "Gamma_a", "xi0", "include_weight", "n_freq",
+               "dt_elements")
 
 
 def stability_names() -> dict[str, tuple[str, str]]:
@@ -65,3 +67,15 @@ def stability_point(p: Parameters, numerics=None) -> dict[str, float]:
     :func:`~pviaduct_lite.studies.sweep.run_sweep` as ``point`` with
     ``quantities=stability_names()``."""
     return stability_quantities(p, path="integral" if numerics is None else numerics.path)
+
+
+def attach_stability(ds, stab):
+    """The grid ``ds`` (an ``xarray.Dataset`` of claim points) with the stability
+    quantities of the stability grid ``stab`` (of :func:`stability_point`, over the
+    parameters the verdict depends on: a single point for a map over the wave, or an
+    axis ``ds`` shares, such as v or k_c), broadcast over ``ds``'s dims."""
+    out = ds.copy()
+    s = stab.squeeze(drop=True)
+    for name in stability_names():
+        out[name] = s[name].broadcast_like(ds["failed"])
+    return out

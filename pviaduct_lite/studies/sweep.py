@@ -286,7 +286,8 @@ def run_sweep(base: Parameters, grid: Mapping[str, Sequence[float]], out: str | 
     values = {n: [float(v) for v in grid[n]] for n in names}
     points = check_grid(base, values, numerics)
     code_hash = numerics_hash() if code_hash is None else code_hash
-    quantities = dict(quantity_names() if quantities is None else quantities)
+    quantities = dict(quantity_names(numerics.stability) if quantities is None
+                      else quantities)
     coords = [dict(zip(names, c)) for c in itertools.product(*(values[n] for n in names))]
     cache = out / "points"
     results: dict[int, dict[str, float]] = {}
