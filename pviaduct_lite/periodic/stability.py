@@ -151,7 +151,7 @@ def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 33,
     1/s), by the argument principle over one period of Re sigma in [0, Omega_1): minus
     the winding of D along the line (the region below is on its right), the line deep
     below holding none.  The line is sampled at ``n_points`` and refined where the
-    phase of D turns by more than pi/3 between neighbours (up to ``max_points``, else
+    phase of D turns by more than pi/2 between neighbours (up to ``max_points``, else
     ValueError).  Returns (count, sigma on the line, D there)."""
     out = windings(fv, (model,), eps, n_points, max_points)[model]
     if isinstance(out, str):
@@ -182,7 +182,7 @@ def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
                           "a root lies on it within its resolution (move the line)")
                 continue
             steps = np.abs(np.angle(arr[1:] / arr[:-1]))
-            coarse.update(int(i) for i in np.nonzero(steps > np.pi / 3)[0])
+            coarse.update(int(i) for i in np.nonzero(steps > np.pi / 2)[0])
         if not coarse:
             break
         if len(sr) + len(coarse) > max_points:
