@@ -42,8 +42,8 @@ def stability_cost() -> list[dict]:
                   _fine=fine_harmonics):
             t0 = time.perf_counter()
             out = _orig(self, sigmas)
-            stage = ("polish" if self.p.n_harmonics == _fine[0] else
-                     "line" if len(sigmas) > 1 else "muller")
+            stage = ("line" if len(sigmas) > 1 else          # a count (or recount)
+                     "polish" if self.p.n_harmonics == _fine[0] else "muller")
             _calls[stage] += len(sigmas)
             _secs[stage] += time.perf_counter() - t0
             return out
@@ -70,7 +70,7 @@ def plot(rows: list[dict], path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 3.5))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
     left = [0.0] * len(rows)
     for stage, color in (("line", "C0"), ("muller", "C1"), ("polish", "C2")):
         w = [r["stages"][stage]["seconds"] for r in rows]
@@ -81,7 +81,7 @@ def plot(rows: list[dict], path) -> None:
     ax.set_yticks(range(len(rows)), [r["label"] for r in rows], fontsize=8)
     ax.axvline(10.0, color="k", ls=":", label="2 x the 5 s per vehicle of issue 17")
     ax.set_xlabel("wall time, one plane, both vehicles [s]")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.4, -0.18), ncol=2)
     ax.set_title("Stability verdict: time by stage")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
