@@ -250,7 +250,7 @@ def claim_map(ax, da, x: str, y: str, threshold: float, label: str,
 def mark_stability(ax, ds, x: str, plane: str, y: str | None = None) -> None:
     """Mark on a claim-map panel the points whose crossing is not stable (chapter 10):
     per vehicle, an open triangle (moving mass: up, MSS: down) where it is unstable and
-    a grey dot where the verdict is undecided (``stable_{model}_{plane}`` of the grid
+    the same triangle in grey where the verdict is undecided (``stable_{model}_{plane}`` of the grid
     ``ds``: 0 or NaN).  ``y`` None: a one-dimensional grid along ``x``, the marks at
     the bottom of the axes."""
     for m, marker, dx in (("mass", "^", -0.25), ("mss", "v", 0.25)):
