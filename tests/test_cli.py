@@ -174,7 +174,7 @@ def test_no_harmonic_is_a_named_error(tmp_path, args):
 
 
 def test_stability_writes_a_verdict_per_vehicle_and_plane(tmp_path):
-    """The tiny model (N = 3 at both stages, windows of 43 and 85 s against 1 / eps =
+    """The tiny model (N = 3 at both stages, windows of 64 s against 1 / eps =
     2.5 s): one record per vehicle and plane with the issue's fields, equal to
     periodic.crossing_stability's own answer; a line on or above the axis is a named
     error."""

@@ -156,14 +156,14 @@ def test_the_polish_decides_and_a_root_it_moves_over_the_line_is_undecided():
     coarse = _OneRoot(3.0 - 0.5j)
     r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.03 - 0.47j))
     assert r.verdict == "unstable"
-    # the secant stops when its step is below 1e-6 |sigma| and returns the last point
-    # it evaluated, so within ~3e-6 of the root
-    assert_allclose(r.sigma, 3.03 - 0.47j, atol=5e-6)
-    assert_allclose(r.growth_rate, 0.47, atol=5e-6)
+    # the secant stops when its next step is below 1e-3 rad/s and returns the last
+    # point it evaluated: within that step of the root (superlinear convergence)
+    assert_allclose(r.sigma, 3.03 - 0.47j, atol=1e-3)
+    assert_allclose(r.growth_rate, 0.47, atol=1e-3)
     r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.0 - 0.1j))
     assert r.verdict == "undecided" and "resolution" in r.reason
-    assert_allclose(st.secant_root(_OneRoot(3.0 - 0.5j), "mass", 3.2 - 0.4j, 0.01),
-                    3.0 - 0.5j, atol=1e-7)
+    assert_allclose(st.secant_root(_OneRoot(3.0 - 0.5j), "mass", 3.2 - 0.4j, 0.01,
+                                   tol=1e-8), 3.0 - 0.5j, atol=1e-7)
 
 
 def test_the_deflation_removes_the_rigid_path_poles_and_keeps_the_count():
@@ -195,9 +195,12 @@ def test_free_vibration_numerics_sample_the_harmonics_and_cover_the_window():
 
 
 def test_the_mode_is_the_null_vector_of_the_interaction_matrix():
-    """At a root found on the tiny model the force coefficients f solve A f = 0 to the
-    root's tolerance (|A f| / |A| below 1e-5 against 1 for a random vector)."""
-    from pviaduct_lite.periodic.crossing_stability import crossing_stability
+    """At a root found on the tiny model, converged there to 1e-10 rad/s, the force
+    coefficients f solve A f = 0 (|A f| / |A| below 1e-5 against 1e-2 for a random
+    vector)."""
+    from pviaduct_lite.periodic.crossing_stability import (StabilitySetting,
+                                                           crossing_stability,
+                                                           free_vibration_numerics)
     from pviaduct_lite.periodic.interaction import interaction_matrix
     from pviaduct_lite.periodic.sampling import path_frequencies
 
@@ -205,10 +208,13 @@ def test_the_mode_is_the_null_vector_of_the_interaction_matrix():
                                          "n_harmonics": 3, "k_c": 1e8, "v": 130.0})
     r = crossing_stability(tiny, "out", models=("mass",))["mass"]
     assert r.verdict == "unstable", r.reason
-    fv = st.FreeVibration.build(tiny, "out")
-    om, f = fv.mode("mass", r.sigma)
-    assert_allclose(om, path_frequencies(fv.j, tiny.v, tiny.L) + r.sigma)
-    A = interaction_matrix(tiny, "mass", fv.coefficients(r.sigma), om)
+    fv = st.FreeVibration.build(free_vibration_numerics(tiny, 3, StabilitySetting().window),
+                                "out")
+    root = st.secant_root(fv, "mass", r.sigma, 1e-3, tol=1e-10)
+    assert abs(root - r.sigma) < 1e-3                 # the polish's tolerance
+    om, f = fv.mode("mass", root)
+    assert_allclose(om, path_frequencies(fv.j, tiny.v, tiny.L) + root)
+    A = interaction_matrix(tiny, "mass", fv.coefficients(root), om)
     assert np.linalg.norm(A @ f) < 1e-5 * np.linalg.norm(A, 2)
     rand = np.random.default_rng(0).normal(size=len(f))
     assert np.linalg.norm(A @ rand) > 1e-2 * np.linalg.norm(A, 2) * np.linalg.norm(rand)

@@ -173,7 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     st.add_argument("--plane", choices=["in", "out", "both"], default="both")
     st.add_argument("--eps", type=float, default=0.1,
                     help="resolution, 1/s: growth slower than this is not told from decay")
-    st.add_argument("--window", type=float, default=85.0,
+    st.add_argument("--window", type=float, default=64.0,
                     help="window n_freq dt of the polish at N, s (replaces n_freq here; "
                          ">= 6 / eps)")
     st.add_argument("--count-window", type=float, default=64.0,

@@ -100,8 +100,21 @@ def sweep_every(Zc: NDArray, n: int, every: int) -> tuple[NDArray, NDArray, NDAr
 
 
 def end_stiffness_c(Zc: NDArray, n: int) -> NDArray:
-    """(2d, 2d, B) end stiffness of n identical elements, component-first."""
-    P, Q, R = _blocks(Zc)[0], _blocks(Zc)[1], _blocks(Zc)[3]
-    for _ in range(2, n + 1):
-        P, Q, R = _add_element(P, Q, R, Zc)
-    return _full(P, Q, R)
+    """(2d, 2d, B) end stiffness of n identical elements, component-first: by repeated
+    doubling (a chain of 2m elements is two chains of m), log2(n) steps."""
+    if n < 1:
+        raise ValueError(f"n = {n} must be >= 1")
+    out = None                                # the chain of the bits of n so far
+    power = Zc                                # the chain of 2^b elements
+    while True:
+        if n & 1:
+            if out is None:
+                out = power
+            else:
+                P, Q, R = _blocks(out)[0], _blocks(out)[1], _blocks(out)[3]
+                out = _full(*_add_element(P, Q, R, power))
+        n >>= 1
+        if not n:
+            return out
+        P, Q, R = _blocks(power)[0], _blocks(power)[1], _blocks(power)[3]
+        power = _full(*_add_element(P, Q, R, power))

@@ -70,7 +70,7 @@ class StabilitySetting:
     eps: float = 0.1
     n_points: int = 12
     count_window: float = 64.0
-    window: float = 85.0
+    window: float = 64.0
     count_harmonics: int | None = None
 
     def __post_init__(self) -> None:

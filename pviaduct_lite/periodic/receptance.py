@@ -118,6 +118,10 @@ class MovingLoadCell:
         self.interior = slice(1, len(self.contacts) - (1 if with_end else 0))
         self.x = self.contacts * self.h
         self._direct_solver = None
+        #: frequency parts kept (most recent first) for a later call on the same
+        #: frequencies (:meth:`frequency_part`); 0 keeps none
+        self.keep_parts = 0
+        self._parts: list[tuple[tuple, dict]] = []
 
     # ---------------------------------------------------------------- parts
     def frequency_part(self, omega: NDArray) -> dict:
@@ -128,6 +132,16 @@ class MovingLoadCell:
         Z (4, 4, B): the beam element's dynamic stiffness.
         """
         omega = np.atleast_1d(np.asarray(omega))
+        key = (omega.shape, omega.dtype.str, hash(omega.tobytes()))
+        for k, part in self._parts:
+            if k == key and np.array_equal(part["omega"], omega):
+                return part
+        part = self._frequency_part(omega)
+        if self.keep_parts:
+            self._parts = [(key, part)] + self._parts[:self.keep_parts - 1]
+        return part
+
+    def _frequency_part(self, omega: NDArray) -> dict:
         s = np.asarray(self.cell.scale(omega), complex).reshape(omega.shape)
         p = self.p
         w2 = omega**2
@@ -160,15 +174,19 @@ class MovingLoadCell:
         return {"omega": omega, "S_el": S, "T": T, "Z": Zb}
 
     def _solve(self, fp: dict, k0: NDArray, j: NDArray):
-        """Particular amplitudes U (2, B, J) and boundary corrections wb (9, B, J)."""
+        """Particular amplitudes U (2, B, J) and the boundary corrections wb (4, B, J)
+        on the beam's end dofs [A (w, phi), B (w, phi)]."""
         h, L = self.h, self.p.L
         k0 = np.asarray(k0)
         kj = k0[:, None] - 2 * np.pi * np.asarray(j)[None, :] / L      # (B, J)
         Zb = fp["Z"][:, :, :, None]                                     # (4, 4, B, 1)
         Z11, Z12, Z21, Z22 = Zb[:2, :2], Zb[:2, 2:], Zb[2:, :2], Zb[2:, 2:]
         g = load_moments_harmonics(k0, j, L, h, self.sign)              # (4, B, J)
-        e = np.exp(1j * kj * h)                                         # (B, J)
-        A = Z21 * e + (Z11 + Z22) + Z12 / e                             # (2, 2, B, J)
+        # e^{i k_j h} = e^{i k0 h} e^{-2 pi i j h / L}: an outer product of exponentials
+        jh = 2 * np.pi * np.asarray(j) * h / L
+        e = np.outer(np.exp(1j * k0 * h), np.exp(-1j * jh))             # (B, J)
+        e_inv = np.outer(np.exp(-1j * k0 * h), np.exp(1j * jh))
+        A = Z21 * e + (Z11 + Z22) + Z12 * e_inv                         # (2, 2, B, J)
         beta = g[:2] + e * g[2:]
         # the infinite uniform beam has no response to e^{-ikx} where e^{-ikx} is
         # one of its free waves (exactly: k = 0 at omega = 0, a uniform static load
@@ -186,21 +204,25 @@ class MovingLoadCell:
         def mv(M, u):   # (2, 2, ...) @ (2, ...)
             return np.stack([M[0, 0] * u[0] + M[0, 1] * u[1], M[1, 0] * u[0] + M[1, 1] * u[1]])
 
-        rA = g[:2] - mv(Z11 + Z12 / e, U)
+        rA = g[:2] - mv(Z11 + Z12 * e_inv, U)
         rB = eL * (e * g[2:] - mv(Z21 * e + Z22, U))
-        B_, J_ = kj.shape
-        r = np.zeros((9, B_, J_), complex)
-        r[self.A_bend] = rA
-        r[self.B_bend] = rB
         ph = np.exp(1j * k0 * L)                                        # (B,)
         Ksp = (self.K0_bb[:, :, None] + ph * self.C_bb[:, :, None]
                + (1.0 / ph) * self.C_bb.T[:, :, None])                  # (9, 9, B)
-        # r -= Ksp up, with up nonzero on the beam's end dofs only: U at A, e^{-ik0L} U at B
-        bend = np.concatenate([self.A_bend, self.B_bend])
-        up = np.concatenate([U, eL * U])                                # (4, B, J)
-        r -= np.moveaxis(np.moveaxis(Ksp[:, bend], -1, 0) @ np.moveaxis(up, 1, 0), 0, 1)
+        # the right-hand side r is [rA; rB] on the beam's end dofs minus Ksp up, up
+        # nonzero on those dofs only (U at A, e^{-ik0L} U at B): r = R [rA; rB; U]
+        # with R (9 x 6) per frequency, so w_b = (S^{-1} R) [rA; rB; U] costs one
+        # solve with 6 right-hand sides, whatever the number of harmonics; and the
+        # output needs w_b on the beam's end dofs only
+        R = np.zeros((len(k0), 9, 6), complex)
+        R[:, self.A_bend, [0, 1]] = 1.0
+        R[:, self.B_bend, [2, 3]] = 1.0
+        R[:, :, 4:] = -np.moveaxis(Ksp[:, self.A_bend]
+                                   + eL[:, 0] * Ksp[:, self.B_bend], -1, 0)
         S = np.moveaxis(fp["S_el"] + Ksp, -1, 0)                        # (B, 9, 9)
-        wb = np.moveaxis(np.linalg.solve(S, np.moveaxis(r, 0, 1)), 1, 0)  # (9, B, J)
+        X = np.linalg.solve(S, R)[:, np.concatenate([self.A_bend, self.B_bend])]
+        q = np.moveaxis(np.concatenate([rA, rB, U]), 0, 1)              # (B, 6, J)
+        wb = np.ascontiguousarray(np.moveaxis(X @ q, 1, 0))             # (4, B, J)
         wb[:, bad] = 0.0
         return kj, U, wb, bad
 
@@ -229,16 +251,15 @@ class MovingLoadCell:
             h(x_c, k_j, omega) at the contact nodes x_c (m per N/m of load).
         """
         kj, U, wb, bad = self._solve(fp, k0, j)
-        ends = np.concatenate([self.A_bend, self.B_bend])
         T0 = fp["T"][0]                                                 # (4, C-1, B)
         out = np.empty((kj.shape[0], len(self.contacts), kj.shape[1]), complex)
-        out[:, 0] = U[0] + wb[self.A_bend[0]]
+        out[:, 0] = U[0] + wb[0]
         xc = self.x[self.interior]
         out[:, self.interior] = (np.exp(-1j * kj[:, None, :] * xc[None, :, None])
-                                 * U[0][:, None, :] + np.einsum("ecb,ebj->bcj", T0, wb[ends]))
+                                 * U[0][:, None, :] + np.einsum("ecb,ebj->bcj", T0, wb))
         if self.with_end:          # e^{-i k_j L} = e^{-i k_0 L}: every harmonic alike
             out[:, -1] = np.exp(-1j * np.asarray(k0) * self.p.L)[:, None] * U[0] \
-                + wb[self.B_bend[0]]
+                + wb[2]
         for b, i in zip(*np.nonzero(bad)):
             out[b, :, i] = self.direct(fp["omega"][b], kj[b, i])
         return out
@@ -268,14 +289,14 @@ class MovingLoadCell:
         jj = np.asarray(j)
         E0 = np.exp(-1j * np.asarray(k0)[:, None] * xc[None, :])      # (B, C)
         out = ((W * E0).T @ U[0]) * np.exp(2j * np.pi * jj[None, :] * xc[:, None] / L)
-        out[0] += W[:, 0] @ wb[self.A_bend[0]]
+        out[0] += W[:, 0] @ wb[0]
         if self.with_end:
-            out[-1] += W[:, -1] @ wb[self.B_bend[0]]
-        ends = np.concatenate([self.A_bend, self.B_bend])
+            out[-1] += W[:, -1] @ wb[2]
         T0 = fp["T"][0]                                                 # (4, C-1, B)
         inner = self.interior
-        for e, d in enumerate(ends):
-            out[inner] += (W[:, inner] * T0[e].T).T @ wb[d]
+        Wt = np.ascontiguousarray(W[:, inner].T)                        # (C-1, B)
+        for e in range(4):
+            out[inner] += (Wt * T0[e]) @ wb[e]
         for b, i in zip(*np.nonzero(bad)):
             lp = 1.0 if load_phase is None else load_phase[b, i]
             out[:, i] += W[b] * lp * self.direct(fp["omega"][b], kj[b, i])

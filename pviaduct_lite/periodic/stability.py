@@ -69,6 +69,9 @@ class FreeVibration:
             raise ValueError(f"path = {path!r}; use 'integral' or 'samples'")
         cell = build_cell(p, plane)
         solver = MovingLoadCell(cell, stride=p.dt_elements, with_end=True)
+        # the frequency blocks of one line (Im sigma) are kept: a refinement of the
+        # counting line, or a second call on it, reuses them
+        solver.keep_parts = -(-p.n_freq // 4000)
         j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
         return cls(p, plane, solver, j, path)
 
@@ -230,12 +233,17 @@ MAX_GROWTH = 20.0
 
 
 def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.3,
-                tol: float = 1e-8, max_iter: int = 30) -> complex:
+                tol: float = 1e-8, max_iter: int = 30,
+                start: tuple[list, list] | None = None) -> complex:
     """A root of D near ``sigma0`` by Muller's method (D is analytic below the real
-    axis); raises ValueError if it does not converge, leaves the lower half-plane or
-    goes deeper than :data:`MAX_GROWTH`."""
-    x = [complex(sigma0) + step, complex(sigma0) - step, complex(sigma0) + 0.2j * step]
-    f = [fv.characteristic(model, s) for s in x]
+    axis), from sigma0 +- step and sigma0 + 0.2 i step, or from ``start`` (three
+    points and D there, e.g. of the counting line); raises ValueError if it does not
+    converge, leaves the lower half-plane or goes deeper than :data:`MAX_GROWTH`."""
+    if start is None:
+        x = [complex(sigma0) + step, complex(sigma0) - step, complex(sigma0) + 0.2j * step]
+        f = [fv.characteristic(model, s) for s in x]
+    else:
+        x, f = [complex(z) for z in start[0]], [complex(z) for z in start[1]]
     for _ in range(max_iter):
         h1, h2 = x[1] - x[0], x[2] - x[1]
         d1, d2 = (f[1] - f[0]) / h1, (f[2] - f[1]) / h2
@@ -258,11 +266,15 @@ def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.
 
 
 def secant_root(fv: FreeVibration, model: str, sigma0: complex, h: float,
-                tol: float = 1e-6, max_iter: int = 12) -> complex:
+                tol: float = 1e-3, max_iter: int = 12) -> complex:
     """A root of D near a good estimate ``sigma0`` by the secant method from sigma0 and
     sigma0 + h (two evaluations fewer than Muller's start: the polish of a root found
     at a coarser truncation); ValueError if it does not converge or leaves the lower
-    half-plane."""
+    half-plane.  It returns the last evaluated iterate once the next step is shorter
+    than ``tol`` (rad/s): the secant converges superlinearly, so that step bounds the
+    iterate's error.  1e-3 rad/s (a growth rate to 1e-3 1/s, a frequency to 2e-4 Hz) is
+    the window's error of the polish (9e-4 1/s at 64 s) and a fiftieth of the
+    truncation's in N (the stability chapter)."""
     x0, x1 = complex(sigma0), complex(sigma0) + h
     f0, f1 = fv.characteristic(model, x0), fv.characteristic(model, x1)
     for _ in range(max_iter):
@@ -273,7 +285,7 @@ def secant_root(fv: FreeVibration, model: str, sigma0: complex, h: float,
             raise ValueError(f"the secant iteration from {sigma0:.6g} left the range "
                              f"-{MAX_GROWTH:g} <= Im sigma < 0 ({x2:.6g}): no growing "
                              "root there")
-        if abs(x2 - x1) < tol * max(1.0, abs(x2)):
+        if abs(x2 - x1) < tol:
             return x1              # evaluated (its coefficients kept), within tol of x2
         x0, f0, x1, f1 = x1, f1, x2, fv.characteristic(model, x2)
     raise ValueError(f"the secant iteration from {sigma0:.6g} did not converge in "
@@ -287,7 +299,7 @@ def polish_root(fv: FreeVibration, model: str, sigma0: complex, scale: float) ->
     try:
         return secant_root(fv, model, sigma0, h=0.02 * scale)
     except ValueError:
-        return refine_root(fv, model, sigma0, step=0.1 * scale, tol=1e-6)
+        return refine_root(fv, model, sigma0, step=0.1 * scale, tol=1e-5)
 
 
 def multiplier(p: Parameters, sigma: complex) -> float:
@@ -393,18 +405,35 @@ def _reach(fv, model, eps, n_points, count, sig, d) -> list[complex]:
     """Up to ``count`` distinct roots below the line, by Muller from the seeds."""
     om1 = 2 * np.pi * fv.p.v / fv.p.L
     a = np.abs(d)
-    minima = sorted((i for i in range(len(a) - 1)
-                     if a[i] <= a[i - 1] and a[i] <= a[(i + 1) % len(a)]),
-                    key=lambda i: a[i])
+    n = len(a) - 1              # the line's last point is its first moved by Omega_1
+    minima = sorted((i for i in range(n) if a[i] <= a[i - 1 if i else n - 1]
+                     and a[i] <= a[i + 1]), key=lambda i: a[i])
     rigid = [w.real % om1 for w in rigid_path_frequencies(fv.p, model)]
     roots: list[complex] = []
-    for r in [sig[i].real for i in minima] + rigid + [om1 - x for x in rigid]:
+    # D itself on the line (the count's values carry the deflation factor g)
+    d_line = np.asarray(d) / deflation(fv.p, model, sig)
+    seeds = [(sig[i].real, i) for i in minima] + [(x, None) for x in rigid] \
+        + [(om1 - x, None) for x in rigid]
+    for r, i in seeds:
         if len(roots) >= count:
             break
-        try:
-            root = refine_root(fv, model, complex(r, -2 * eps),
-                               step=0.1 * om1 / n_points, tol=1e-5)
-        except ValueError:
+        # from an interior minimum, first Muller from the line's three points about it
+        # (no new evaluation to start), then (or else) from three new points 2 eps below
+        starts = [None]
+        if i is not None and i > 0:
+            starts.insert(0, ([sig[i - 1], sig[i + 1], sig[i]],
+                              [d_line[i - 1], d_line[i + 1], d_line[i]]))
+        # to 1e-4 (relative, above 1 rad/s): a start for the polish at N, which moves
+        # it by per cent (the truncation), and within 1e-4 Omega_1 of a root counted twice
+        root = None
+        for start in starts:
+            try:
+                root = refine_root(fv, model, complex(r, -2 * eps),
+                                   step=0.1 * om1 / n_points, tol=1e-4, start=start)
+                break
+            except ValueError:
+                continue
+        if root is None:
             continue
         root = complex(root.real % om1, root.imag)
         if root.imag < -eps and not any(abs(root - q) < 1e-4 * om1 for q in roots):
