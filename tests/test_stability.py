@@ -166,6 +166,22 @@ def test_the_polish_decides_and_a_root_it_moves_over_the_line_is_undecided():
                                    tol=1e-8), 3.0 - 0.5j, atol=1e-7)
 
 
+def test_a_growth_that_moves_more_than_its_tolerance_in_N_is_undecided():
+    """Counted at N = 30 at a growth of 0.5 1/s and polished at N = 60 at 0.8 1/s (60 %):
+    a series converging as 1/N has about that error left, so 'undecided' (with the
+    reason), while 0.45 1/s (10 %) is a verdict."""
+    coarse = _OneRoot(3.0 - 0.5j)
+    far = _OneRoot(3.0 - 0.8j)
+    far.p = P.replace(n_harmonics=60)
+    r = st.least_stable(coarse, "mass", eps=0.2, polish=far)
+    assert r.verdict == "undecided" and "not converged in N" in r.reason
+    near = _OneRoot(3.0 - 0.45j)
+    near.p = P.replace(n_harmonics=60)
+    r = st.least_stable(coarse, "mass", eps=0.2, polish=near)
+    assert r.verdict == "unstable"
+    assert_allclose(r.growth_rate, 0.45, atol=1e-3)
+
+
 def test_the_deflation_removes_the_rigid_path_poles_and_keeps_the_count():
     """g vanishes at the rigid-path frequency and its mirror (and every copy shifted by
     Omega_1), and tends to 1 deep below the axis, so g D winds as D does."""

@@ -7,14 +7,19 @@ grows as (window) x N^3 (n_freq = window / dt, 2N + 1 harmonics, 2N samples per 
 1. *Count* the roots below the line Im sigma = -eps at a coarse setting: N_c = N / 2
    harmonics and a window of ``count_window`` seconds (eps x window >= 6).  The count
    is topological (the winding of D), so it stands a few per cent of error in D
-   wherever D stays away from zero on the line; where it does not the line is refined, and where refinement does
-   not resolve it the verdict is 'undecided'.  Muller's iteration reaches the counted
-   roots at the same setting.  Where this does not decide (a winding that is no
-   count, roots not reached, or not confirmed by the polish), the count is done again
-   at N.
+   wherever D stays away from zero on the line; where it does not the line is
+   refined, and where refinement does not resolve it the verdict is 'undecided'.
+   Muller's iteration reaches the counted roots at the same setting.  Where this does
+   not decide (a winding that is no count, roots not reached, or not confirmed by the
+   polish), the count is done again at N; so it is where the vehicle's own frequency
+   on its contact (on a rigid path) lies above N_c v / L, the top harmonic of N_c.
 2. *Polish* the least stable root at the user's N (``n_harmonics``, the paper's 30)
    and a window of ``window`` seconds: the growth rate, the multiplier and the
    frequency reported are those.
+
+A vehicle whose frequency on its contact lies above N v / L (the MSS's wheel on a
+stiff contact at a low speed) is 'undecided': the truncated determinant holds no
+harmonic of its motion.
 
 Both vehicle models share every integral (the unit-load coefficients do not depend
 on the vehicle).  The window replaces ``n_freq`` here: the forced response's window
@@ -29,8 +34,11 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+import numpy as np
+
 from ..model.parameters import ParameterError, Parameters
 from ..model.planes import check_plane
+from .rigid_path import rigid_path_frequencies
 from .stability import FreeVibration, LeastStable, least_stable_of
 
 MODELS = ("mass", "mss")
@@ -128,21 +136,42 @@ def crossing_stability(p: Parameters, plane: str, models=MODELS,
         return {m: LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, setting.eps,
                                [], reason=RIGID_REASON) for m in models}
     N = p.n_harmonics
-    Nc = setting.count_harmonics or max(5, N // 2)
-    coarse = FreeVibration.build(free_vibration_numerics(p, min(Nc, N), setting.count_window),
-                                 plane, path)
+    Nc = min(setting.count_harmonics or max(5, N // 2), N)
+    top = {m: float(np.max(np.abs(rigid_path_frequencies(p, m).real), initial=0.0))
+           for m in models}
+    om1 = 2 * np.pi * p.v / p.L
+    out: dict[str, LeastStable] = {}
+    for m in models:
+        if top[m] > N * om1:
+            out[m] = LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, setting.eps,
+                                 [], reason=_beyond(p, m, top[m], N))
+    # the count at Nc where it holds the vehicle's own frequencies, else at N
+    coarse_models = tuple(m for m in models if m not in out and top[m] <= Nc * om1)
     fine = FreeVibration.build(free_vibration_numerics(p, N, setting.window), plane, path)
-    out = least_stable_of(coarse, models, setting.eps, setting.n_points, polish=fine)
-    again = tuple(m for m, r in out.items() if r.verdict == "undecided")
-    if again and Nc < N:
-        # the count at N / 2 did not decide (a winding that is no count, roots not
-        # reached or not confirmed at N): count again at N, on the count's window
-        mid = FreeVibration.build(free_vibration_numerics(p, N, setting.count_window),
-                                  plane, path)
+    if coarse_models and Nc < N:
+        coarse = FreeVibration.build(free_vibration_numerics(p, Nc, setting.count_window),
+                                     plane, path)
+        out.update(least_stable_of(coarse, coarse_models, setting.eps, setting.n_points,
+                                   polish=fine))
+    again = tuple(m for m in models if m not in out or (
+        m in coarse_models and Nc < N and out[m].verdict == "undecided"))
+    if again:
+        # the count at N: where Nc does not hold the vehicle's frequency, or its count
+        # did not decide (a winding that is no count, roots not reached or not
+        # confirmed at N), on the count's window
+        mid = fine if setting.count_window == setting.window else FreeVibration.build(
+            free_vibration_numerics(p, N, setting.count_window), plane, path)
         for m, r in least_stable_of(mid, again, setting.eps, setting.n_points,
                                     polish=fine).items():
-            if r.verdict == "undecided":
+            if r.verdict == "undecided" and m in out:
                 r.reason = (f"counted at N = {Nc} and again at N = {N}: "
                             f"{out[m].reason}; at N = {N}: {r.reason}")
             out[m] = r
-    return out
+    return {m: out[m] for m in models}
+
+
+def _beyond(p: Parameters, model: str, top: float, N: int) -> str:
+    return (f"the {model}'s highest frequency on its contact, {top / (2 * np.pi):.1f} Hz "
+            f"(on a rigid path), lies above the top harmonic of the truncation, "
+            f"N v / L = {N * p.v / p.L:.1f} Hz: the Hill determinant holds no harmonic of "
+            "that motion (raise n_harmonics, at most n_beam / 2)")

@@ -27,7 +27,9 @@ vehicle models along one line) counts its roots below a line Im sigma = -eps by 
 argument principle over one period Omega_1 of Re sigma (D is periodic in Re sigma up to
 the truncation in N), with the rigid-path poles removed
 (:func:`~pviaduct_lite.periodic.rigid_path.deflation`);
-:func:`refine_root` (Muller), :func:`secant_root` and :func:`polish_root` reach a root;
+:func:`~pviaduct_lite.periodic.roots.refine_root` (Muller),
+:func:`~pviaduct_lite.periodic.roots.secant_root` and
+:func:`~pviaduct_lite.periodic.roots.polish_root` reach a root;
 :func:`least_stable_of` turns the count and the roots into a verdict.  The verdict of a
 crossing, with its numerics, is :mod:`~pviaduct_lite.periodic.crossing_stability`.
 
@@ -47,6 +49,7 @@ from .frequency_integral import contact_responses
 from .interaction import interaction_matrix
 from .receptance import MovingLoadCell
 from .rigid_path import deflation, rigid_path_frequencies
+from .roots import MAX_GROWTH, polish_root, refine_root, secant_root  # noqa: F401 (API)
 from .sampling import fourier_samples, harmonics_for, path_coefficients, path_frequencies, sampling
 
 
@@ -148,13 +151,14 @@ def characteristic(p: Parameters, plane: str, model: str, sigma: complex,
     return FreeVibration.build(p, plane, path).characteristic(model, sigma)
 
 
-def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 33,
+def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 12,
             max_points: int = 400) -> tuple[int, NDArray, NDArray]:
     """The number of roots of D below the line Im sigma = -eps (growth faster than eps,
     1/s), by the argument principle over one period of Re sigma in [0, Omega_1): minus
     the winding of D along the line (the region below is on its right), the line deep
-    below holding none.  The line is sampled at ``n_points`` and refined where the
-    phase of D turns by more than pi/2 between neighbours (up to ``max_points``, else
+    below holding none.  The line is sampled at ``n_points`` and refined where log D
+    changes by more than pi/2 between neighbours, in its phase or its modulus (a root
+    near the line turns the phase or dips |D| there) (up to ``max_points``, else
     ValueError).  Returns (count, sigma on the line, D there)."""
     out = windings(fv, (model,), eps, n_points, max_points)[model]
     if isinstance(out, str):
@@ -162,7 +166,7 @@ def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 33,
     return out
 
 
-def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
+def windings(fv: FreeVibration, models, eps: float, n_points: int = 12,
              max_points: int = 400) -> dict:
     """:func:`winding` of several vehicle models along one line, refined jointly (each
     new point serves them all).  Per model (count, sigma, D), or the reason (str) why
@@ -184,7 +188,10 @@ def windings(fv: FreeVibration, models, eps: float, n_points: int = 33,
                 why[m] = (f"D vanishes or is not finite on the line Im sigma = -{eps:g}: "
                           "a root lies on it within its resolution (move the line)")
                 continue
-            steps = np.abs(np.angle(arr[1:] / arr[:-1]))
+            # |Delta log D| between neighbours, its phase and its modulus: a root close
+            # to the line shows as a turn of the phase or as a dip of |D| (the phase
+            # turn can be offset by the deflation's own), either must be resolved
+            steps = np.abs(np.log(arr[1:] / arr[:-1]))
             coarse.update(int(i) for i in np.nonzero(steps > np.pi / 2)[0])
         if not coarse:
             break
@@ -226,80 +233,11 @@ def _on_line(fv, models, re_sigma, eps) -> dict[str, list[complex]]:
     return {m: list(np.asarray(d[m]) * deflation(fv.p, m, sig)) for m in models}
 
 
-#: the fastest growth a root search follows (1/s): a multiplier e^{20 L / v} per span,
-#: far beyond any crossing's; an iterate below it has left the physics (and further
-#: down the window's factor e^{eps t} overflows)
-MAX_GROWTH = 20.0
-
-
-def refine_root(fv: FreeVibration, model: str, sigma0: complex, step: float = 0.3,
-                tol: float = 1e-8, max_iter: int = 30,
-                start: tuple[list, list] | None = None) -> complex:
-    """A root of D near ``sigma0`` by Muller's method (D is analytic below the real
-    axis), from sigma0 +- step and sigma0 + 0.2 i step, or from ``start`` (three
-    points and D there, e.g. of the counting line); raises ValueError if it does not
-    converge, leaves the lower half-plane or goes deeper than :data:`MAX_GROWTH`."""
-    if start is None:
-        x = [complex(sigma0) + step, complex(sigma0) - step, complex(sigma0) + 0.2j * step]
-        f = [fv.characteristic(model, s) for s in x]
-    else:
-        x, f = [complex(z) for z in start[0]], [complex(z) for z in start[1]]
-    for _ in range(max_iter):
-        h1, h2 = x[1] - x[0], x[2] - x[1]
-        d1, d2 = (f[1] - f[0]) / h1, (f[2] - f[1]) / h2
-        a = (d2 - d1) / (h2 + h1)
-        b = a * h2 + d2
-        disc = np.sqrt(b * b - 4 * a * f[2])
-        den = b + disc if abs(b + disc) >= abs(b - disc) else b - disc
-        dx = -2 * f[2] / den
-        new = x[2] + dx
-        if not new.imag < 0:
-            raise ValueError(f"Muller's iteration from {sigma0:.6g} left the lower half-plane "
-                             f"({new:.6g}): no growing root there")
-        if -new.imag > MAX_GROWTH:
-            raise ValueError(f"Muller's iteration from {sigma0:.6g} went below "
-                             f"Im sigma = -{MAX_GROWTH:g} 1/s ({new:.6g})")
-        x, f = [x[1], x[2], new], [f[1], f[2], fv.characteristic(model, new)]
-        if abs(dx) < tol * max(1.0, abs(new)):
-            return new
-    raise ValueError(f"Muller's iteration from {sigma0:.6g} did not converge in {max_iter} steps")
-
-
-def secant_root(fv: FreeVibration, model: str, sigma0: complex, h: float,
-                tol: float = 1e-3, max_iter: int = 12) -> complex:
-    """A root of D near a good estimate ``sigma0`` by the secant method from sigma0 and
-    sigma0 + h (two evaluations fewer than Muller's start: the polish of a root found
-    at a coarser truncation); ValueError if it does not converge or leaves the lower
-    half-plane.  It returns the last evaluated iterate once the next step is shorter
-    than ``tol`` (rad/s): the secant converges superlinearly, so that step bounds the
-    iterate's error.  1e-3 rad/s (a growth rate to 1e-3 1/s, a frequency to 2e-4 Hz) is
-    the window's error of the polish (9e-4 1/s at 64 s) and a fiftieth of the
-    truncation's in N (the stability chapter)."""
-    x0, x1 = complex(sigma0), complex(sigma0) + h
-    f0, f1 = fv.characteristic(model, x0), fv.characteristic(model, x1)
-    for _ in range(max_iter):
-        if f1 == f0:
-            return x1
-        x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
-        if not 0 < -x2.imag <= MAX_GROWTH:
-            raise ValueError(f"the secant iteration from {sigma0:.6g} left the range "
-                             f"-{MAX_GROWTH:g} <= Im sigma < 0 ({x2:.6g}): no growing "
-                             "root there")
-        if abs(x2 - x1) < tol:
-            return x1              # evaluated (its coefficients kept), within tol of x2
-        x0, f0, x1, f1 = x1, f1, x2, fv.characteristic(model, x2)
-    raise ValueError(f"the secant iteration from {sigma0:.6g} did not converge in "
-                     f"{max_iter} steps")
-
-
-def polish_root(fv: FreeVibration, model: str, sigma0: complex, scale: float) -> complex:
-    """A root of D near ``sigma0``, a root of a coarser setting: the secant method with
-    a step 0.02 ``scale`` (rad/s), and where it fails (D turning fast enough near the
-    root to throw the secant off) Muller's iteration from the same start."""
-    try:
-        return secant_root(fv, model, sigma0, h=0.02 * scale)
-    except ValueError:
-        return refine_root(fv, model, sigma0, step=0.1 * scale, tol=1e-5)
+#: the largest relative change of the growth rate from the count's truncation to the
+#: polish's (N / 2 to N) that a verdict accepts: where the growth converges as 1/N (the
+#: stability chapter) the change from N / 2 to N estimates the error left at N, and
+#: the time-domain check asks for 20 %
+MAX_TRUNCATION_CHANGE = 0.2
 
 
 def multiplier(p: Parameters, sigma: complex) -> float:
@@ -345,13 +283,13 @@ class LeastStable:
                 "reason": self.reason}
 
 
-def least_stable(fv: FreeVibration, model: str, eps: float = 0.05, n_points: int = 33,
+def least_stable(fv: FreeVibration, model: str, eps: float = 0.1, n_points: int = 12,
                  polish: FreeVibration | None = None) -> LeastStable:
     """:func:`least_stable_of` for one vehicle model."""
     return least_stable_of(fv, (model,), eps, n_points, polish)[model]
 
 
-def least_stable_of(fv: FreeVibration, models, eps: float = 0.05, n_points: int = 33,
+def least_stable_of(fv: FreeVibration, models, eps: float = 0.1, n_points: int = 12,
                     polish: FreeVibration | None = None) -> dict[str, LeastStable]:
     """Count the roots below Im sigma = -``eps`` (:func:`windings`, one line for all
     ``models``) and reach them by Muller's iteration from the line's local minima of
@@ -381,6 +319,7 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
     best = min(roots, key=lambda z: z.imag)
     final = fv if polish is None else polish
     if polish is not None:
+        counted = best
         try:
             best = polish_root(polish, model, best, scale=max(abs(best.imag), eps))
         except ValueError as err:
@@ -393,6 +332,15 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
                                roots, reason=f"the root counted below Im sigma = -{eps:g} "
                                f"lies at {best:.6g} at N = {polish.p.n_harmonics}: within "
                                "the line's resolution")
+        n_c, n_f = fv.p.n_harmonics, polish.p.n_harmonics
+        change = abs(best.imag - counted.imag) / abs(best.imag)
+        if n_c < n_f and change > MAX_TRUNCATION_CHANGE:
+            return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps,
+                               roots, reason=f"the growth rate moves from "
+                               f"{-counted.imag:.4g} 1/s at N = {n_c} to {-best.imag:.4g} "
+                               f"1/s at N = {n_f} ({change:.0%}): not converged in N (a "
+                               "series converging as 1/N has about that error left at "
+                               f"N = {n_f}; a stiff contact, the joint's step)")
     om, f = final.mode(model, best)
     k = int(np.argmax(np.abs(f)))
     om1 = 2 * np.pi * fv.p.v / fv.p.L
@@ -417,12 +365,14 @@ def _reach(fv, model, eps, n_points, count, sig, d) -> list[complex]:
     for r, i in seeds:
         if len(roots) >= count:
             break
-        # from an interior minimum, first Muller from the line's three points about it
-        # (no new evaluation to start), then (or else) from three new points 2 eps below
+        # from a minimum, first Muller from the line's three points about it (the
+        # first point's two right neighbours: the line is periodic in Re sigma only up
+        # to the truncation), no new evaluation to start; then (or else) from three new
+        # points 2 eps below
         starts = [None]
-        if i is not None and i > 0:
-            starts.insert(0, ([sig[i - 1], sig[i + 1], sig[i]],
-                              [d_line[i - 1], d_line[i + 1], d_line[i]]))
+        if i is not None:
+            near = [i - 1, i + 1, i] if i > 0 else [2, 1, 0]
+            starts.insert(0, ([sig[q] for q in near], [d_line[q] for q in near]))
         # to 1e-4 (relative, above 1 rad/s): a start for the polish at N, which moves
         # it by per cent (the truncation), and within 1e-4 Omega_1 of a root counted twice
         root = None

@@ -24,6 +24,7 @@ Hz, N).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +32,7 @@ from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
 from .driver import Column, simulate
+from .vehicle import STEPS_PER_CONTACT_PERIOD, contact_frequency
 
 
 @dataclass
@@ -43,18 +45,18 @@ class KickedRun:
     frequency: float        # dominant frequency of the force over the fitted spans, Hz
     verdict: str            # 'grows', 'decays' or 'unclear'
     first: int              # first span of the fit
+    span_time: float        # T = L / v, s
 
     @property
     def multiplier(self) -> float:
-        """e^{g T} per span (T = L / v), from the fitted growth rate."""
-        return float(np.exp(self.growth_rate * self._T))
-
-    _T: float = 0.0
+        """e^{g T} per span, from the fitted growth rate."""
+        return float(np.exp(self.growth_rate * self.span_time))
 
 
 def kicked_runs(p: Parameters, plane: str, models=("mass", "mss"), n_spans: int = 40,
                 kick: float = 0.01, absorbing_spans: int = 8, first: int | None = None,
-                g_min: float = 0.02, steps_per_sample: int = 4) -> dict[str, KickedRun]:
+                g_min: float = 0.02,
+                steps_per_sample: int | None = None) -> dict[str, KickedRun]:
     """Kick every vehicle of ``models`` at its entry (``kick`` m/s) on a viaduct of
     ``n_spans`` spans without wave and weight, and fit the growth of its force.
 
@@ -63,7 +65,9 @@ def kicked_runs(p: Parameters, plane: str, models=("mass", "mss"), n_spans: int 
     vehicle, which then grows where the infinite viaduct's crossing is stable (chapter
     10 shows it).  The vehicle enters in the first zone, where its kick is damped, and
     the fit runs over the undamped spans from ``first`` (default two spans after the
-    zone) to the last before the far zone."""
+    zone) to the last before the far zone.  ``steps_per_sample`` defaults to 4, or
+    to the least that gives the time step its 20 steps per contact period (a stiff
+    contact)."""
     z = int(absorbing_spans)
     if z < 0 or n_spans - 2 * z < 8:
         raise ValueError(f"n_spans = {n_spans} and absorbing_spans = {z} must leave at "
@@ -76,6 +80,10 @@ def kicked_runs(p: Parameters, plane: str, models=("mass", "mss"), n_spans: int 
         raise ValueError(f"first = {first} must be in 1 ... {spans - 6} (at least 4 "
                          "spans to fit)")
     T = p.L / p.v
+    if steps_per_sample is None:
+        w_c = contact_frequency(p)
+        steps_per_sample = max(4, math.ceil(p.dt_elements * p.L / p.n_beam / p.v * w_c
+                                            * STEPS_PER_CONTACT_PERIOD / (2 * math.pi)))
     r = simulate(p, plane, n_spans, [Column(m, 0.0, seismic=False) for m in models],
                  t_end=0.5 + spans * T, t_enter=0.5, kick=kick, absorbing_spans=z,
                  absorbing_rate=10.0, steps_per_sample=steps_per_sample)
