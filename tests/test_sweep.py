@@ -60,10 +60,19 @@ def _same(a, b) -> bool:
     return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
 
 
+#: the tiny model's MSS verdicts (undecided: NaN, see below)
+_UNDECIDED = {f"{n}_mss_{pl}" for n in ("stable", "multiplier", "growth_rate", "frequency")
+              for pl in ("in", "out")}
+
+
 def _finite_where_defined(ds, q: str) -> bool:
-    """Every value of ``q`` finite, except the frequency of a stable crossing's free
-    vibration, which is NaN by definition (there is no growing motion)."""
+    """Every value of ``q`` finite, except the frequency of a crossing that is not
+    unstable, which is NaN by definition (there is no growing motion), and a verdict
+    that is undecided (NaN): the tiny model's N = 3 does not hold the MSS's wheel on
+    its contact (20 Hz, above N v / L = 9.4 Hz), so its verdict is undecided."""
     v = np.asarray(ds[q].values, float)
+    if q in _UNDECIDED:
+        return bool(np.isnan(v).all())
     if q.startswith("frequency_"):
         stable = np.asarray(ds["stable_" + q[len("frequency_"):]].values, float)
         return bool((np.isnan(v) == (stable != 0)).all())
@@ -285,7 +294,7 @@ def test_grid_equals_the_serial_point_bit_for_bit(client, tmp_path):
         for q in quantity_names():
             for got in (ds[q].sel(c).item(), r.dataset[q].sel(c).item()):
                 assert got == s[q] or (math.isnan(got) and math.isnan(s[q])), (c, q, got, s[q])
-            if math.isnan(s[q]) and not q.startswith("frequency_"):
+            if math.isnan(s[q]) and not q.startswith("frequency_") and q not in _UNDECIDED:
                 assert c["theta_s"] == 0.0, (c, q)
                 nan_at_0.add(q)
     ds.close()
