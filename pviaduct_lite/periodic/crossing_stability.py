@@ -11,15 +11,17 @@ grows as (window) x N^3 (n_freq = window / dt, 2N + 1 harmonics, 2N samples per 
    refined, and where refinement does not resolve it the verdict is 'undecided'.
    Muller's iteration reaches the counted roots at the same setting.  Where this does
    not decide (a winding that is no count, roots not reached, or not confirmed by the
-   polish), the count is done again at N; so it is where the vehicle's own frequency
-   on its contact (on a rigid path) lies above N_c v / L, the top harmonic of N_c.
+   polish), the count is done again at N.
 2. *Polish* the least stable root at the user's N (``n_harmonics``, the paper's 30)
    and a window of ``window`` seconds: the growth rate, the multiplier and the
    frequency reported are those.
 
-A vehicle whose frequency on its contact lies above N v / L (the MSS's wheel on a
-stiff contact at a low speed) is 'undecided': the truncated determinant holds no
-harmonic of its motion.
+A vehicle whose frequency on its contact lies above N_c v / L (the MSS's wheel on a
+stiff contact at a low speed) is 'undecided': the count's truncation holds no harmonic
+of its motion, and the comparison of the two truncations, the verdict's check in N
+(:data:`~pviaduct_lite.periodic.stability.MAX_TRUNCATION_CHANGE`), needs both.  Where
+it lay between N_c v / L and N v / L the time-domain check found growth that the
+kicked runs do not show (the stability chapter's note).
 
 Both vehicle models share every integral (the unit-load coefficients do not depend
 on the vehicle).  The window replaces ``n_freq`` here: the forced response's window
@@ -140,38 +142,36 @@ def crossing_stability(p: Parameters, plane: str, models=MODELS,
     top = {m: float(np.max(np.abs(rigid_path_frequencies(p, m).real), initial=0.0))
            for m in models}
     om1 = 2 * np.pi * p.v / p.L
-    out: dict[str, LeastStable] = {}
-    for m in models:
-        if top[m] > N * om1:
-            out[m] = LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, setting.eps,
-                                 [], reason=_beyond(p, m, top[m], N))
-    # the count at Nc where it holds the vehicle's own frequencies, else at N
-    coarse_models = tuple(m for m in models if m not in out and top[m] <= Nc * om1)
+    # both truncations must hold the vehicle's own frequencies: the count's and the
+    # polish's, whose comparison is the verdict's check in N
+    held = {m: top[m] <= Nc * om1 for m in models}
+    out = {m: LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, setting.eps, [],
+                          reason=_beyond(p, m, top[m], Nc)) for m in models if not held[m]}
     fine = FreeVibration.build(free_vibration_numerics(p, N, setting.window), plane, path)
-    if coarse_models and Nc < N:
+    counted = tuple(m for m in models if held[m])
+    if counted:
         coarse = FreeVibration.build(free_vibration_numerics(p, Nc, setting.count_window),
-                                     plane, path)
-        out.update(least_stable_of(coarse, coarse_models, setting.eps, setting.n_points,
+                                     plane, path) if Nc < N else fine
+        out.update(least_stable_of(coarse, counted, setting.eps, setting.n_points,
                                    polish=fine))
-    again = tuple(m for m in models if m not in out or (
-        m in coarse_models and Nc < N and out[m].verdict == "undecided"))
+    again = tuple(m for m in counted if Nc < N and out[m].verdict == "undecided")
     if again:
-        # the count at N: where Nc does not hold the vehicle's frequency, or its count
-        # did not decide (a winding that is no count, roots not reached or not
-        # confirmed at N), on the count's window
+        # the count at N / 2 did not decide (a winding that is no count, roots not
+        # reached or not confirmed at N): count again at N, on the count's window
         mid = fine if setting.count_window == setting.window else FreeVibration.build(
             free_vibration_numerics(p, N, setting.count_window), plane, path)
         for m, r in least_stable_of(mid, again, setting.eps, setting.n_points,
                                     polish=fine).items():
-            if r.verdict == "undecided" and m in out:
+            if r.verdict == "undecided":
                 r.reason = (f"counted at N = {Nc} and again at N = {N}: "
                             f"{out[m].reason}; at N = {N}: {r.reason}")
             out[m] = r
     return {m: out[m] for m in models}
 
 
-def _beyond(p: Parameters, model: str, top: float, N: int) -> str:
+def _beyond(p: Parameters, model: str, top: float, Nc: int) -> str:
     return (f"the {model}'s highest frequency on its contact, {top / (2 * np.pi):.1f} Hz "
-            f"(on a rigid path), lies above the top harmonic of the truncation, "
-            f"N v / L = {N * p.v / p.L:.1f} Hz: the Hill determinant holds no harmonic of "
-            "that motion (raise n_harmonics, at most n_beam / 2)")
+            f"(on a rigid path), lies above the top harmonic of the count's truncation, "
+            f"N_c v / L = {Nc * p.v / p.L:.1f} Hz (N_c = {Nc}): the verdict and its check "
+            "in N need both truncations to hold that motion (raise n_harmonics, at most "
+            "n_beam / 2)")
