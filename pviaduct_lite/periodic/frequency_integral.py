@@ -91,9 +91,13 @@ class ContactResponse:
                                chi_tt=None if self.chi_tt is None else self.chi_tt[:n])
 
 
+#: frequencies per vectorised block of a frequency integral (memory ~ BATCH * 50 kB)
+BATCH = 4000
+
+
 def contact_response(p: Parameters, plane: str, harmonics: NDArray, psi_dot: float,
                      modulus: Modulus | None = None, eps: float = 0.0,
-                     batch: int = 4000, cell_solver: MovingLoadCell | None = None,
+                     batch: int = BATCH, cell_solver: MovingLoadCell | None = None,
                      cell: Cell | None = None, with_end: bool = False,
                      acceleration: bool = False) -> ContactResponse:
     """chi_j(xi(t), t) of eq. 3 while the vehicle crosses the cell's beam.
@@ -146,7 +150,7 @@ def _exponent(psi_dot: complex, eps: float) -> float | complex:
 
 def contact_responses(p: Parameters, plane: str,
                       requests: list[tuple[NDArray, float, bool]],
-                      modulus: Modulus | None = None, eps: float = 0.0, batch: int = 4000,
+                      modulus: Modulus | None = None, eps: float = 0.0, batch: int = BATCH,
                       cell_solver: MovingLoadCell | None = None, cell: Cell | None = None,
                       with_end: bool = False) -> list[ContactResponse]:
     """Several :func:`contact_response` integrals over one frequency grid.
@@ -209,7 +213,7 @@ def contact_responses(p: Parameters, plane: str,
 
 
 def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: float,
-                t: NDArray, modulus: Modulus | None = None, batch: int = 4000) -> NDArray:
+                t: NDArray, modulus: Modulus | None = None, batch: int = BATCH) -> NDArray:
     """chi_j(x, t) at a fixed beam node x (m, any span) for times t (s).
 
     The general form of eq. 3 (no moving observer): used to check the contact

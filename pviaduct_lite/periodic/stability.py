@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
 from .cell import build_cell
-from .frequency_integral import contact_responses
+from .frequency_integral import BATCH, contact_responses
 from .interaction import interaction_matrix
 from .receptance import MovingLoadCell
 from .rigid_path import deflation, rigid_path_frequencies
@@ -74,7 +74,7 @@ class FreeVibration:
         solver = MovingLoadCell(cell, stride=p.dt_elements, with_end=True)
         # the frequency blocks of one line (Im sigma) are kept: a refinement of the
         # counting line, or a second call on it, reuses them
-        solver.keep_parts = -(-p.n_freq // 4000)
+        solver.keep_parts = -(-p.n_freq // BATCH)
         j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
         return cls(p, plane, solver, j, path)
 
