@@ -182,6 +182,22 @@ def test_a_growth_that_moves_more_than_its_tolerance_in_N_is_undecided():
     assert_allclose(r.growth_rate, 0.45, atol=1e-3)
 
 
+def test_a_vehicle_frequency_above_the_count_harmonics_is_undecided():
+    """The tiny model (N = 3, the count at N_c = 3): the MSS's wheel on its contact,
+    about sqrt(k_c / M_w) / 2 pi = 20 Hz, lies above N_c v / L = 9.4 Hz, so its verdict is
+    'undecided' with that reason, before any integral; the mass (3.8 Hz on the
+    contact spring) gets the same verdict as when it is asked alone."""
+    from pviaduct_lite.periodic.crossing_stability import crossing_stability
+
+    tiny = Parameters.paper().replace(n_beam=12, n_pier=4, n_harmonics=3, k_c=3e8)
+    both = crossing_stability(tiny, "out")
+    assert both["mss"].verdict == "undecided"
+    assert "count's truncation" in both["mss"].reason and "= 9.4 Hz" in both["mss"].reason
+    alone = crossing_stability(tiny, "out", models=("mass",))["mass"]
+    assert both["mass"].verdict == alone.verdict
+    assert both["mass"].growth_rate == alone.growth_rate
+
+
 def test_the_deflation_removes_the_rigid_path_poles_and_keeps_the_count():
     """g vanishes at the rigid-path frequency and its mirror (and every copy shifted by
     Omega_1), and tends to 1 deep below the axis, so g D winds as D does."""
