@@ -108,13 +108,14 @@ def end_stiffness_c(Zc: NDArray, n: int) -> NDArray:
     power = Zc                                # the chain of 2^b elements
     while True:
         if n & 1:
-            if out is None:
-                out = power
-            else:
-                P, Q, R = _blocks(out)[0], _blocks(out)[1], _blocks(out)[3]
-                out = _full(*_add_element(P, Q, R, power))
+            out = power if out is None else _join(out, power)
         n >>= 1
         if not n:
             return out
-        P, Q, R = _blocks(power)[0], _blocks(power)[1], _blocks(power)[3]
-        power = _full(*_add_element(P, Q, R, power))
+        power = _join(power, power)
+
+
+def _join(left: NDArray, right: NDArray) -> NDArray:
+    """The chain ``left`` followed by the chain ``right`` (both full (2d, 2d, B))."""
+    P, Q, _, R = _blocks(left)
+    return _full(*_add_element(P, Q, R, right))

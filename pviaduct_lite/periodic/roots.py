@@ -58,7 +58,7 @@ def secant_root(fv, model: str, sigma0: complex, h: float,
     half-plane.  It returns the last evaluated iterate once the next step is shorter
     than ``tol`` (rad/s): the secant converges superlinearly, so that step bounds the
     iterate's error.  1e-3 rad/s (a growth rate to 1e-3 1/s, a frequency to 2e-4 Hz) is
-    the window's error of the polish (9e-4 1/s at 64 s) and a fiftieth of the
+    the window's error of the polish (1e-3 1/s at 64 s against 128 s) and a fiftieth of the
     truncation's in N (the stability chapter)."""
     x0, x1 = complex(sigma0), complex(sigma0) + h
     f0, f1 = fv.characteristic(model, x0), fv.characteristic(model, x1)

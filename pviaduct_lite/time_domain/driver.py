@@ -94,6 +94,15 @@ class TimeDomainResult:
         return values[..., cos_col] + 1j * values[..., sin_col]
 
 
+def min_steps_per_sample(p: Parameters) -> int:
+    """The fewest time steps per contact sample that give the contact oscillation
+    (:func:`~pviaduct_lite.time_domain.vehicle.contact_frequency`) its
+    :data:`~pviaduct_lite.time_domain.vehicle.STEPS_PER_CONTACT_PERIOD` steps per period."""
+    dx = p.dt_elements * p.L / p.n_beam
+    return math.ceil(dx / p.v * contact_frequency(p) * STEPS_PER_CONTACT_PERIOD
+                     / (2 * math.pi))
+
+
 def time_step(p: Parameters, columns: list[Column], steps_per_sample: int,
               contact: str = "bilateral") -> float:
     """The time step dt = (dt_elements L / n_beam) / v / steps_per_sample (s), after
@@ -118,7 +127,7 @@ def time_step(p: Parameters, columns: list[Column], steps_per_sample: int,
     dt = dx / p.v / steps_per_sample
     w_c = contact_frequency(p) if with_vehicle else 0.0
     if with_vehicle and dt > 2 * math.pi / w_c / STEPS_PER_CONTACT_PERIOD:
-        need = math.ceil(dx / p.v * w_c * STEPS_PER_CONTACT_PERIOD / (2 * math.pi))
+        need = min_steps_per_sample(p)
         raise ValueError(
             f"dt = {dt:.3g} s is too large for the contact frequency {w_c / 2 / math.pi:.3g} Hz "
             f"(sqrt(k_c/M_w)): at least {STEPS_PER_CONTACT_PERIOD} steps per period are needed; "

@@ -24,15 +24,13 @@ Hz, N).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
-from .driver import Column, simulate
-from .vehicle import STEPS_PER_CONTACT_PERIOD, contact_frequency
+from .driver import Column, min_steps_per_sample, simulate
 
 
 @dataclass
@@ -81,9 +79,7 @@ def kicked_runs(p: Parameters, plane: str, models=("mass", "mss"), n_spans: int 
                          "spans to fit)")
     T = p.L / p.v
     if steps_per_sample is None:
-        w_c = contact_frequency(p)
-        steps_per_sample = max(4, math.ceil(p.dt_elements * p.L / p.n_beam / p.v * w_c
-                                            * STEPS_PER_CONTACT_PERIOD / (2 * math.pi)))
+        steps_per_sample = max(4, min_steps_per_sample(p))
     r = simulate(p, plane, n_spans, [Column(m, 0.0, seismic=False) for m in models],
                  t_end=0.5 + spans * T, t_enter=0.5, kick=kick, absorbing_spans=z,
                  absorbing_rate=10.0, steps_per_sample=steps_per_sample)
