@@ -121,9 +121,12 @@ def test_least_stable_reaches_the_counted_roots():
     one = _OneRoot(3.0 - 0.5j)
     r = st.least_stable(one, "mass", eps=0.2)
     assert r.verdict == "unstable" and r.count == 1
-    assert_allclose(r.sigma, 3.0 - 0.5j, atol=1e-8)
-    assert_allclose(r.multiplier, np.exp(0.5 * P.L / P.v), rtol=1e-8)
-    assert_allclose(r.frequency, 3.0 / (2 * np.pi), rtol=1e-8)
+    # without a polish the root is the count's, to Muller's step at COUNT_TOL (its
+    # iterate much closer: order 1.84)
+    tol = st.COUNT_TOL * abs(3.0 - 0.5j)
+    assert_allclose(r.sigma, 3.0 - 0.5j, atol=tol)
+    assert_allclose(r.multiplier, np.exp(0.5 * P.L / P.v), rtol=tol * P.L / P.v)
+    assert_allclose(r.frequency, 3.0 / (2 * np.pi), atol=tol / (2 * np.pi))
     assert st.least_stable(one, "mass", eps=1.0).verdict == "stable"
 
 
@@ -156,8 +159,8 @@ def test_the_polish_decides_and_a_root_it_moves_over_the_line_is_undecided():
     coarse = _OneRoot(3.0 - 0.5j)
     r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.03 - 0.47j))
     assert r.verdict == "unstable"
-    # the secant stops when its next step is below 1e-3 rad/s and returns the last
-    # point it evaluated: within that step of the root (superlinear convergence)
+    # the secant stops when its next step is below 1e-3 rad/s and returns that next
+    # iterate: within that step of the root, and closer (superlinear convergence)
     assert_allclose(r.sigma, 3.03 - 0.47j, atol=1e-3)
     assert_allclose(r.growth_rate, 0.47, atol=1e-3)
     r = st.least_stable(coarse, "mass", eps=0.2, polish=_OneRoot(3.0 - 0.1j))
@@ -250,3 +253,64 @@ def test_the_mode_is_the_null_vector_of_the_interaction_matrix():
     assert np.linalg.norm(A @ f) < 1e-5 * np.linalg.norm(A, 2)
     rand = np.random.default_rng(0).normal(size=len(f))
     assert np.linalg.norm(A @ rand) > 1e-2 * np.linalg.norm(A, 2) * np.linalg.norm(rand)
+
+
+class _Roots(_OneRoot):
+    """D = prod_r (1 - e^{i (r - sigma) T}): roots r (and their copies shifted by
+    Omega_1), each the divided factor of the count; ``calls`` counts evaluations."""
+
+    def __init__(self, roots):
+        super().__init__(0j)
+        self.roots, self.calls = list(roots), 0
+
+    def characteristic(self, model, sigma):
+        self.calls += 1
+        return complex(np.prod([1 - np.exp(1j * (r - sigma) * self.T) for r in self.roots]))
+
+
+def test_the_count_divides_out_the_roots_it_reaches_and_stays_exact():
+    """A mirror pair 0.06 1/s below the line (as the paper's example out of plane) and a
+    pair 0.05 1/s above it: dividing the reached roots out counts the same as refining
+    alone, on fewer line points, and the pair below comes out reached.  A pair whose
+    mirror is off by 0.3 rad/s (the divided mirror then no root) is still counted
+    exactly, the argument principle counting the pole left behind with the opposite
+    sign, and the roots reached come first."""
+    from pviaduct_lite.periodic.counting import count_line
+
+    om1 = 2 * np.pi * P.v / P.L
+    r = 6.0 - 0.16j
+    pair = _Roots([r, complex(om1 - r.real, r.imag), 11.0 - 0.05j, om1 - 11.0 - 0.05j])
+    n_div, sig_div, _, below = count_line(pair, ("mass",), 0.1)["mass"]
+    n_ref, sig_ref, _, none = count_line(pair, ("mass",), 0.1, divide=False)["mass"]
+    assert n_div == n_ref == 2 and none == []
+    assert len(sig_div) < len(sig_ref)
+    reached = sorted((z for z, _ in below), key=lambda z: z.real)
+    tol = st.COUNT_TOL * om1                 # Muller's step bound at |sigma| <= Omega_1
+    assert_allclose(reached, [r, complex(om1 - r.real, r.imag)], atol=tol)
+    off = _Roots([r, complex(om1 - r.real + 0.3, r.imag)])
+    n_off, _, _, below_off = count_line(off, ("mass",), 0.1)["mass"]
+    assert n_off == 2
+    assert_allclose(sorted((z for z, _ in below_off[:2]), key=lambda z: z.real),
+                    [r, complex(om1 - r.real + 0.3, r.imag)], atol=tol)
+    assert count_line(off, ("mass",), 0.1, divide=False)["mass"][0] == 2
+    # the verdict reaches both without a Muller iteration of its own
+    v = st.least_stable(pair, "mass", eps=0.1)
+    assert v.verdict == "unstable" and v.count == 2
+    assert_allclose(v.growth_rate, 0.16, atol=tol)
+
+
+def test_the_polish_from_the_count_slope_saves_evaluations():
+    """The coarse root 3 - 0.5i, the fine one 3.03 - 0.47i: the Newton step with the
+    coarse slope D'(3 - 0.5i) = i T starts the secant within a tenth of the move, so
+    it reaches the fine root in fewer evaluations than the secant from a small step,
+    to its tolerance."""
+    from pviaduct_lite.periodic.roots import polish_root, polish_tolerance
+
+    coarse, fine = 3.0 - 0.5j, 3.03 - 0.47j
+    counts = {}
+    for slope in (None, 1j * P.L / P.v):
+        f = _Roots([fine])
+        got = polish_root(f, "mass", coarse, scale=0.5, slope=slope)
+        assert abs(got - fine) < polish_tolerance(0.5)
+        counts[slope is None] = f.calls
+    assert counts[False] < counts[True], counts

@@ -47,9 +47,11 @@ MODELS = ("mass", "mss")
 
 #: the least eps x window (both in SI): the trapezoidal frequency sum's error near a
 #: wave damped by eps alone is of order e^(-eps window), 2e-3 here.  With eps = 0.05
-#: 1/s and a 43 s window (2.1) the paper's material at 3e8 N/m counted no root at
-#: 100 m/s, where eps = 0.1 1/s and 64 s count the pair that the polish confirms
-#: (growth 0.16 1/s), and wound +4 times (no count at all) at 80 m/s
+#: 1/s and a 43 s window (2.1) the paper's material at 3e8 N/m and 100 m/s ripples
+#: along the line with the frequency step, deep enough that the count follows the
+#: sampling (no root refining the line alone, two dividing the roots out: the
+#: stability chapter), where eps = 0.1 1/s and 64 s count the pair that the polish
+#: confirms (growth 0.16 1/s) either way
 MIN_EPS_WINDOW = 6.0
 
 #: why a rigid contact gets no verdict (the stability chapter shows it)

@@ -112,6 +112,13 @@ class MovingLoadCell:
         b = cell.boundary
         self.K0_bb = cell.K0[b][:, b].toarray()
         self.C_bb = cell.C[b][:, b].toarray()
+        # the right-hand side's columns of U at A and e^{-ik0L} U at B (:meth:`_solve`):
+        # -(Ksp[:, A] + e^{-ik0L} Ksp[:, B]), Ksp = K0 + e^{ik0L} C + e^{-ik0L} C^T, as
+        # the constant parts of 1, e^{ik0L}, e^{-ik0L}, e^{-2ik0L}
+        K0, C = self.K0_bb, self.C_bb
+        A, B = self.A_bend, self.B_bend
+        self._u_columns = (K0[:, A] + C[:, B], C[:, A], C.T[:, A] + K0[:, B], C.T[:, B])
+        self._c_nonzero = np.nonzero(C)
         self.with_end = bool(with_end)
         # beam nodes under the vehicle: node 0, the interior ones, and (with_end) node n_beam
         self.contacts = np.arange(0, p.n_beam + (1 if with_end else 0), stride)
@@ -127,8 +134,10 @@ class MovingLoadCell:
     def frequency_part(self, omega: NDArray) -> dict:
         """Everything that depends on omega only (not on k), component-first arrays.
 
-        S_el (9, 9, B): the elements condensed onto the boundary dofs;
-        T (2, 4, C-1, B): interior contact displacements from the beam's end dofs;
+        S0 (B, 9, 9): the elements condensed onto the boundary dofs plus the cell's
+        own boundary springs K0_bb (the Floquet coupling C_bb is the wavenumber's);
+        T0 (4, C-1, B): the interior contacts' transverse displacement from the beam's
+        end dofs [A (w, phi), B (w, phi)];
         Z (4, 4, B): the beam element's dynamic stiffness.
         """
         omega = np.atleast_1d(np.asarray(omega))
@@ -155,12 +164,19 @@ class MovingLoadCell:
         # left part of c elements (index q - 1) and a right part of n - c (index Q - q - 1)
         q = self.contacts[self.interior] // self.stride
         Q = p.n_beam // self.stride
-        Rc, Qc = Rs[q - 1], Qs[q - 1]
-        Pr, Qr = Ps[Q - q - 1], Qs[Q - q - 1]
-        Rc = np.moveaxis(Rc, 0, 2); Qc = np.moveaxis(Qc, 0, 2)
-        Pr = np.moveaxis(Pr, 0, 2); Qr = np.moveaxis(Qr, 0, 2)
-        Xi = chains._inv(Rc + Pr)                        # (2, 2, C-1, B)
-        T = -np.concatenate([chains._mul(Xi, chains._T(Qc)), chains._mul(Xi, Qr)], 1)
+        # u_c = -(R_c + P_{n-c})^{-1} (Q_c^T u_0 + Q_{n-c} u_n) (chains): only its
+        # transverse row is wanted, the first row (x0, x1) of the 2 x 2 inverse
+        lq, rq = q - 1, Q - q - 1
+        m00 = Rs[lq, 0, 0] + Ps[rq, 0, 0]                # (C-1, B)
+        m01 = Rs[lq, 0, 1] + Ps[rq, 0, 1]
+        m11 = Rs[lq, 1, 1] + Ps[rq, 1, 1]
+        m10 = Rs[lq, 1, 0] + Ps[rq, 1, 0]
+        det = m00 * m11 - m01 * m10
+        x0, x1 = m11 / det, -m01 / det
+        T0 = -np.stack([x0 * Qs[lq, 0, 0] + x1 * Qs[lq, 0, 1],
+                        x0 * Qs[lq, 1, 0] + x1 * Qs[lq, 1, 1],
+                        x0 * Qs[rq, 0, 0] + x1 * Qs[rq, 1, 0],
+                        x0 * Qs[rq, 0, 1] + x1 * Qs[rq, 1, 1]])   # (4, C-1, B)
         Sa = chains.end_stiffness_c(Z(self.Ka, self.Ma), p.n_beam)
         Spb = chains.end_stiffness_c(Z(self.Kpb, self.Mpb), p.n_pier)
         Spa = chains.end_stiffness_c(Z(self.Kpa, self.Mpa), p.n_pier)
@@ -171,7 +187,8 @@ class MovingLoadCell:
         S[axd[:, None], axd[None, :]] += Sa
         S[self.P_bend[:, None], self.P_bend[None, :]] += Spb[2:, 2:]   # base clamped
         S[self.P_ax, self.P_ax] += Spa[1, 1]
-        return {"omega": omega, "S_el": S, "T": T, "Z": Zb}
+        S0 = np.ascontiguousarray(np.moveaxis(S, -1, 0)) + self.K0_bb[None]
+        return {"omega": omega, "S0": S0, "T0": T0, "Z": Zb}
 
     def _solve(self, fp: dict, k0: NDArray, j: NDArray):
         """Particular amplitudes U (2, B, J) and the boundary corrections wb (4, B, J)
@@ -200,29 +217,44 @@ class MovingLoadCell:
         U = np.stack([A[1, 1] * beta[0] - A[0, 1] * beta[1],
                       A[0, 0] * beta[1] - A[1, 0] * beta[0]]) / det
         U[:, bad] = 0.0
-        eL = np.exp(-1j * k0 * L)[:, None]                              # (B, 1)
-        def mv(M, u):   # (2, 2, ...) @ (2, ...)
-            return np.stack([M[0, 0] * u[0] + M[0, 1] * u[1], M[1, 0] * u[0] + M[1, 1] * u[1]])
-
-        rA = g[:2] - mv(Z11 + Z12 * e_inv, U)
-        rB = eL * (e * g[2:] - mv(Z21 * e + Z22, U))
-        ph = np.exp(1j * k0 * L)                                        # (B,)
-        Ksp = (self.K0_bb[:, :, None] + ph * self.C_bb[:, :, None]
-               + (1.0 / ph) * self.C_bb.T[:, :, None])                  # (9, 9, B)
+        eL = np.exp(-1j * k0 * L)                                        # (B,)
+        # the residual forces on the end dofs: rA = g_A - (Z11 + Z12 e^-1) U at A and
+        # e^{-ik0L} (e g_B - (Z21 e + Z22) U) at B; the two matrices sum to A and
+        # A U = beta = g_A + e g_B, so the second is -e^{-ik0L} rA
+        rA = g[:2] - np.stack([(Z11[0, 0] + Z12[0, 0] * e_inv) * U[0]
+                               + (Z11[0, 1] + Z12[0, 1] * e_inv) * U[1],
+                               (Z11[1, 0] + Z12[1, 0] * e_inv) * U[0]
+                               + (Z11[1, 1] + Z12[1, 1] * e_inv) * U[1]])
+        ph = 1.0 / eL                                                   # e^{ik0L}
         # the right-hand side r is [rA; rB] on the beam's end dofs minus Ksp up, up
         # nonzero on those dofs only (U at A, e^{-ik0L} U at B): r = R [rA; rB; U]
         # with R (9 x 6) per frequency, so w_b = (S^{-1} R) [rA; rB; U] costs one
         # solve with 6 right-hand sides, whatever the number of harmonics; and the
-        # output needs w_b on the beam's end dofs only
+        # output needs w_b on the beam's end dofs only.  With rB = -e^{-ik0L} rA,
+        # w_b = (X_A - e^{-ik0L} X_B) rA + X_U U, two products of width 2
+        # Ksp = K0 + e^{ik0L} C + e^{-ik0L} C^T: the columns of U at A and of
+        # e^{-ik0L} U at B are constant 9 x 2 matrices times 1, e^{ik0L}, e^{-ik0L}
+        # and e^{-2ik0L}; S adds the coupling on C's nonzero entries only
         R = np.zeros((len(k0), 9, 6), complex)
         R[:, self.A_bend, [0, 1]] = 1.0
         R[:, self.B_bend, [2, 3]] = 1.0
-        R[:, :, 4:] = -np.moveaxis(Ksp[:, self.A_bend]
-                                   + eL[:, 0] * Ksp[:, self.B_bend], -1, 0)
-        S = np.moveaxis(fp["S_el"] + Ksp, -1, 0)                        # (B, 9, 9)
+        K1, KC, KE, KE2 = self._u_columns
+        R[:, :, 4:] = -(K1 + ph[:, None, None] * KC + eL[:, None, None] * KE
+                        + (eL * eL)[:, None, None] * KE2)
+        S = fp["S0"].copy()                                              # (B, 9, 9)
+        r_nz, c_nz = self._c_nonzero
+        cv = self.C_bb[r_nz, c_nz]
+        S[:, r_nz, c_nz] += ph[:, None] * cv
+        S[:, c_nz, r_nz] += eL[:, None] * cv
         X = np.linalg.solve(S, R)[:, np.concatenate([self.A_bend, self.B_bend])]
-        q = np.moveaxis(np.concatenate([rA, rB, U]), 0, 1)              # (B, 6, J)
-        wb = np.ascontiguousarray(np.moveaxis(X @ q, 1, 0))             # (4, B, J)
+        Xr = np.moveaxis(X[:, :, :2] - eL[:, None, None] * X[:, :, 2:4], 0, -1)
+        Xu = np.moveaxis(X[:, :, 4:], 0, -1)                             # (4, 2, B)
+        wb = np.empty((4,) + U.shape[1:], complex)                       # (4, B, J)
+        for d in range(4):
+            np.multiply(Xr[d, 0][:, None], rA[0], out=wb[d])
+            wb[d] += Xr[d, 1][:, None] * rA[1]
+            wb[d] += Xu[d, 0][:, None] * U[0]
+            wb[d] += Xu[d, 1][:, None] * U[1]
         wb[:, bad] = 0.0
         return kj, U, wb, bad
 
@@ -251,7 +283,7 @@ class MovingLoadCell:
             h(x_c, k_j, omega) at the contact nodes x_c (m per N/m of load).
         """
         kj, U, wb, bad = self._solve(fp, k0, j)
-        T0 = fp["T"][0]                                                 # (4, C-1, B)
+        T0 = fp["T0"]                                                 # (4, C-1, B)
         out = np.empty((kj.shape[0], len(self.contacts), kj.shape[1]), complex)
         out[:, 0] = U[0] + wb[0]
         xc = self.x[self.interior]
@@ -292,7 +324,7 @@ class MovingLoadCell:
         out[0] += W[:, 0] @ wb[0]
         if self.with_end:
             out[-1] += W[:, -1] @ wb[2]
-        T0 = fp["T"][0]                                                 # (4, C-1, B)
+        T0 = fp["T0"]                                                 # (4, C-1, B)
         inner = self.interior
         Wt = np.ascontiguousarray(W[:, inner].T)                        # (C-1, B)
         for e in range(4):

@@ -26,7 +26,8 @@ window of n_freq dt seconds resolves growth rates down to a few times 1 / (n_fre
 vehicle models along one line) counts its roots below a line Im sigma = -eps by the
 argument principle over one period Omega_1 of Re sigma (D is periodic in Re sigma up to
 the truncation in N), with the rigid-path poles removed
-(:func:`~pviaduct_lite.periodic.rigid_path.deflation`);
+(:func:`~pviaduct_lite.periodic.rigid_path.deflation`) and the roots reached on the way
+divided out (:mod:`~pviaduct_lite.periodic.counting`);
 :func:`~pviaduct_lite.periodic.roots.refine_root` (Muller),
 :func:`~pviaduct_lite.periodic.roots.secant_root` and
 :func:`~pviaduct_lite.periodic.roots.polish_root` reach a root;
@@ -45,11 +46,13 @@ from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
 from .cell import build_cell
+from .counting import count_line, periodic_distance
 from .frequency_integral import BATCH, contact_responses
 from .interaction import interaction_matrix
 from .receptance import MovingLoadCell
 from .rigid_path import deflation, rigid_path_frequencies
-from .roots import MAX_GROWTH, polish_root, refine_root, secant_root  # noqa: F401 (API)
+from .roots import (COUNT_TOL, DISTINCT, MAX_GROWTH,  # noqa: F401 (API)
+                    muller, polish_root, polish_tolerance, refine_root, secant_root)
 from .sampling import fourier_samples, harmonics_for, path_coefficients, path_frequencies, sampling
 
 
@@ -156,10 +159,11 @@ def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 12,
     """The number of roots of D below the line Im sigma = -eps (growth faster than eps,
     1/s), by the argument principle over one period of Re sigma in [0, Omega_1): minus
     the winding of D along the line (the region below is on its right), the line deep
-    below holding none.  The line is sampled at ``n_points`` and refined where log D
-    changes by more than pi/2 between neighbours, in its phase or its modulus (a root
-    near the line turns the phase or dips |D| there) (up to ``max_points``, else
-    ValueError).  Returns (count, sigma on the line, D there)."""
+    below holding none.  The line is sampled at ``n_points``; where log D changes by
+    more than pi/2 between neighbours, in its phase or its modulus (a root near the
+    line turns the phase or dips |D| there), the root is divided out or the line
+    refined (:func:`~pviaduct_lite.periodic.counting.count_line`; up to
+    ``max_points``, else ValueError).  Returns (count, sigma on the line, g D there)."""
     out = windings(fv, (model,), eps, n_points, max_points)[model]
     if isinstance(out, str):
         raise ValueError(out)
@@ -169,68 +173,11 @@ def winding(fv: FreeVibration, model: str, eps: float, n_points: int = 12,
 def windings(fv: FreeVibration, models, eps: float, n_points: int = 12,
              max_points: int = 400) -> dict:
     """:func:`winding` of several vehicle models along one line, refined jointly (each
-    new point serves them all).  Per model (count, sigma, D), or the reason (str) why
-    its count is not decided."""
-    if not eps > 0:
-        raise ValueError(f"eps = {eps} must be > 0 (1/s)")
-    models = tuple(models)
-    om1 = 2 * np.pi * fv.p.v / fv.p.L
-    sr = list(np.linspace(0.0, om1, n_points))
-    d = {m: list(x) for m, x in _on_line(fv, models, sr, eps).items()}
-    why: dict[str, str] = {}
-    while True:
-        coarse: set[int] = set()
-        for m in models:
-            if m in why:
-                continue
-            arr = np.array(d[m])
-            if not np.all(np.isfinite(arr)) or np.any(arr == 0):
-                why[m] = (f"D vanishes or is not finite on the line Im sigma = -{eps:g}: "
-                          "a root lies on it within its resolution (move the line)")
-                continue
-            # |Delta log D| between neighbours, its phase and its modulus: a root close
-            # to the line shows as a turn of the phase or as a dip of |D| (the phase
-            # turn can be offset by the deflation's own), either must be resolved
-            steps = np.abs(np.log(arr[1:] / arr[:-1]))
-            coarse.update(int(i) for i in np.nonzero(steps > np.pi / 2)[0])
-        if not coarse:
-            break
-        if len(sr) + len(coarse) > max_points:
-            for m in models:
-                why.setdefault(m, f"the phase of D along Im sigma = -{eps:g} is not "
-                                  f"resolved with {max_points} points: a root lies "
-                                  "within the line's resolution (move the line)")
-            break
-        idx = sorted(coarse)
-        mids = [0.5 * (sr[i] + sr[i + 1]) for i in idx]
-        new = _on_line(fv, models, mids, eps)
-        for n, i in enumerate(idx[::-1]):
-            sr.insert(i + 1, mids[len(idx) - 1 - n])
-            for m in models:
-                d[m].insert(i + 1, new[m][len(idx) - 1 - n])
-    out: dict = {}
-    for m in models:
-        if m in why:
-            out[m] = why[m]
-            continue
-        d_arr = np.array(d[m])
-        turns = np.sum(np.angle(d_arr[1:] / d_arr[:-1])) / (2 * np.pi)
-        count = int(round(-turns))
-        if abs(turns + count) > 0.1 or count < 0:
-            out[m] = (f"the winding {turns:.3f} along Im sigma = -{eps:g} is not a "
-                      "count (a non-negative integer): D is not periodic in Re sigma "
-                      "at this truncation, or the frequency sum is not converged on "
-                      "the line (raise n_harmonics, or the window against 1 / eps)")
-            continue
-        out[m] = (count, np.array(sr) - 1j * eps, d_arr)
-    return out
-
-
-def _on_line(fv, models, re_sigma, eps) -> dict[str, list[complex]]:
-    """D of every model at sigma = re_sigma - i eps (one integral where fv shares it)."""
-    sig = np.asarray(re_sigma, float) - 1j * eps
-    d = fv.characteristics_of(models, list(sig))
-    return {m: list(np.asarray(d[m]) * deflation(fv.p, m, sig)) for m in models}
+    new point serves them all), the roots reached on the way divided out
+    (:func:`~pviaduct_lite.periodic.counting.count_line`).  Per model (count, sigma,
+    g D), or the reason (str) why its count is not decided."""
+    out = count_line(fv, models, eps, n_points, max_points)
+    return {m: x if isinstance(x, str) else x[:3] for m, x in out.items()}
 
 
 #: the largest relative change of the growth rate from the count's truncation to the
@@ -292,15 +239,17 @@ def least_stable(fv: FreeVibration, model: str, eps: float = 0.1, n_points: int 
 def least_stable_of(fv: FreeVibration, models, eps: float = 0.1, n_points: int = 12,
                     polish: FreeVibration | None = None) -> dict[str, LeastStable]:
     """Count the roots below Im sigma = -``eps`` (:func:`windings`, one line for all
-    ``models``) and reach them by Muller's iteration from the line's local minima of
-    |D| (deepest first) and from the vehicle's rigid-path frequencies moved into the
-    period (put ``2 eps`` below the axis), until the counted number is reached.  With
-    ``polish`` (a FreeVibration of the same viaduct at finer numerics) the least stable
-    root is then refined there, and the verdict is that of the polished root: a
+    ``models``; the roots it divides out are reached) and reach the others by Muller's
+    iteration from the line's local minima of |D| (deepest first) and from the
+    vehicle's rigid-path frequencies moved into the period (put ``2 eps`` below the
+    axis), until the counted number is reached.  With ``polish`` (a FreeVibration of
+    the same viaduct at finer numerics) the least stable root is then refined there
+    (:func:`~pviaduct_lite.periodic.roots.polish_root`, from the count's slope D'), and
+    the verdict is that of the polished root: a
     growth it puts at or under ``eps`` is 'undecided' (the two truncations disagree
     about a root within the line's resolution).  ``eps`` is the resolution: a slower
     growth (multiplier below e^{eps T} per span) is not told from decay."""
-    lines = windings(fv, models, eps, n_points)
+    lines = count_line(fv, models, eps, n_points)
     return {m: _verdict(fv, m, eps, n_points, lines[m], polish) for m in models}
 
 
@@ -308,10 +257,11 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
     if isinstance(line, str):          # a root on the line, or D not periodic
         return LeastStable("undecided", None, 0.0, 1.0, float("nan"), -1, eps, [],
                            reason=line)
-    count, sig, d = line
+    count, sig, d, reached = line
     if count == 0:
         return LeastStable("stable", None, 0.0, 1.0, float("nan"), 0, eps, [])
-    roots = _reach(fv, model, eps, n_points, count, sig, d)
+    slopes = _reach(fv, model, eps, n_points, count, sig, d, reached)
+    roots = list(slopes)
     if not roots:
         return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps, [],
                            reason=f"{count} root(s) counted below Im sigma = -{eps:g} "
@@ -321,7 +271,8 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
     if polish is not None:
         counted = best
         try:
-            best = polish_root(polish, model, best, scale=max(abs(best.imag), eps))
+            best = polish_root(polish, model, best, scale=max(abs(best.imag), eps),
+                               slope=slopes[best][0], curvature=slopes[best][1])
         except ValueError as err:
             return LeastStable("undecided", None, 0.0, 1.0, float("nan"), count, eps,
                                roots, reason=f"the root {best:.6g} counted at N = "
@@ -341,23 +292,33 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
                                f"1/s at N = {n_f} ({change:.0%}): not converged in N (a "
                                "series converging as 1/N has about that error left at "
                                f"N = {n_f}; a stiff contact, the joint's step)")
-    om, f = final.mode(model, best)
+    # the mode's harmonics at the last sigma evaluated (its coefficients kept), where
+    # that lies within the polish's last step of the root (the harmonic of the largest
+    # force coefficient does not change over so short a step)
+    last = getattr(final, "_last", ())
+    near = 5 * polish_tolerance(max(abs(best.imag), eps))
+    at = last[0] if last and abs(last[0] - best) < near else best
+    om, f = final.mode(model, at)
     k = int(np.argmax(np.abs(f)))
     om1 = 2 * np.pi * fv.p.v / fv.p.L
     return LeastStable("unstable", best, float(-best.imag), multiplier(fv.p, best),
-                       float(abs(om[k].real) / (2 * np.pi)), count, eps,
+                       float(abs(om[k].real - at.real + best.real) / (2 * np.pi)),
+                       count, eps,
                        [complex(z.real % om1, z.imag) for z in roots])
 
 
-def _reach(fv, model, eps, n_points, count, sig, d) -> list[complex]:
-    """Up to ``count`` distinct roots below the line, by Muller from the seeds."""
+def _reach(fv, model, eps, n_points, count, sig, d, reached) -> dict[complex, tuple]:
+    """Up to ``count`` distinct roots below the line, {root: (D', |D'' / 2 D'|) there at
+    this setting}: those the count reached, then by Muller from the seeds."""
     om1 = 2 * np.pi * fv.p.v / fv.p.L
+    roots: dict[complex, complex] = dict(reached[:count])
+    if len(roots) >= count:
+        return roots
     a = np.abs(d)
     n = len(a) - 1              # the line's last point is its first moved by Omega_1
     minima = sorted((i for i in range(n) if a[i] <= a[i - 1 if i else n - 1]
                      and a[i] <= a[i + 1]), key=lambda i: a[i])
     rigid = [w.real % om1 for w in rigid_path_frequencies(fv.p, model)]
-    roots: list[complex] = []
     # D itself on the line (the count's values carry the deflation factor g)
     d_line = np.asarray(d) / deflation(fv.p, model, sig)
     seeds = [(sig[i].real, i) for i in minima] + [(x, None) for x in rigid] \
@@ -373,24 +334,25 @@ def _reach(fv, model, eps, n_points, count, sig, d) -> list[complex]:
         if i is not None:
             near = [i - 1, i + 1, i] if i > 0 else [2, 1, 0]
             starts.insert(0, ([sig[q] for q in near], [d_line[q] for q in near]))
-        # to 1e-4 (relative, above 1 rad/s): a start for the polish at N, which moves
-        # it by per cent (the truncation), and within 1e-4 Omega_1 of a root counted twice
-        root = None
+        # to COUNT_TOL: a start for the polish at N
+        found = None
         for start in starts:
             try:
-                root = refine_root(fv, model, complex(r, -2 * eps),
-                                   step=0.1 * om1 / n_points, tol=1e-4, start=start)
+                found = muller(fv, model, complex(r, -2 * eps),
+                               step=0.1 * om1 / n_points, tol=COUNT_TOL, start=start)
                 break
             except ValueError:
                 continue
-        if root is None:
+        if found is None:
             continue
-        root = complex(root.real % om1, root.imag)
-        if root.imag < -eps and not any(abs(root - q) < 1e-4 * om1 for q in roots):
-            roots.append(root)
+        root, slope = complex(found[0].real % om1, found[0].imag), found[1]
+        curv = float(abs(found[2] / slope))
+        if root.imag < -eps and not any(periodic_distance(root, q, om1) < DISTINCT * om1
+                                        for q in roots):
+            roots[root] = (slope, curv)
             # the mirror -conj(root) of a real system (exact where the harmonics are
             # symmetric, to the truncation's asymmetry where 2N = n_s): same growth
             mirror = complex(-root.real % om1, root.imag)
-            if len(roots) < count and abs(mirror - root) > 1e-4 * om1:
-                roots.append(mirror)
+            if len(roots) < count and periodic_distance(mirror, root, om1) > DISTINCT * om1:
+                roots[mirror] = (-slope.conjugate(), curv)
     return roots
