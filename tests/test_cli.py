@@ -198,3 +198,39 @@ def test_stability_writes_a_verdict_per_vehicle_and_plane(tmp_path):
     assert d["mss"]["out"]["verdict"] == ref.verdict
     assert d["mss"]["out"]["multiplier"] == pytest.approx(ref.multiplier, rel=1e-12)
     assert main(["stability", "--json", str(out), "--eps", "0", *tiny]) == 2
+
+
+def test_example_takes_a_named_setting_with_params_on_top(tmp_path):
+    """``example --setting converged``: the sweep's converged base (k_c = 3e8 N/m, the
+    integrated path, eps = 0.3 1/s) with ``--param`` on top, the force that of the API at
+    those inputs; ``--setting paper``: the rigid contact and the DFT of the samples on
+    the same grid; ``--path`` overrides a setting's own (a small mesh: 12 beam and 4
+    pier elements, N = 3, 1001 frequencies)."""
+    from pviaduct_lite.studies.claims import CONVERGED_NUMERICS, PAPER_NUMERICS
+    from pviaduct_lite.studies.example import run_example
+
+    small = [a for kv in ("n_beam=12", "n_pier=4", "n_harmonics=3", "n_freq=1001")
+             for a in ("--param", kv)]
+    conv = tmp_path / "c.json"
+    r = run("example", "--json", str(conv), "--setting", "converged", "--param", "k_c=1e9",
+            *small)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(conv.read_text())
+    assert (d["setting"], d["path"], d["eps"]) == ("converged", "integral",
+                                                   CONVERGED_NUMERICS.eps)
+    assert d["parameters"]["k_c"] == 1e9 and d["parameters"]["n_freq"] == 1001
+    p = Parameters.paper().replace(k_c=1e9, n_beam=12, n_pier=4, n_harmonics=3, n_freq=1001)
+    ex = run_example(p, eps=CONVERGED_NUMERICS.eps, path="integral")
+    got = np.array([complex(*z) for z in d["mass"]["in"]["force"]])
+    np.testing.assert_allclose(got, ex.planes["in"].models["mass"].force, rtol=1e-12)
+    paper = tmp_path / "p.json"
+    r = run("example", "--json", str(paper), "--setting", "paper", *small)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(paper.read_text())
+    assert (d["path"], d["eps"], d["parameters"]["k_c"]) == ("samples", PAPER_NUMERICS.eps,
+                                                             "inf")
+    r = run("example", "--json", str(paper), "--setting", "paper", "--path", "integral",
+            *small)
+    assert r.returncode == 0 and json.loads(paper.read_text())["path"] == "integral"
+    r = run("example", "--json", str(tmp_path / "x.json"), "--setting", "fast")
+    assert r.returncode == 2 and "--setting" in r.stderr

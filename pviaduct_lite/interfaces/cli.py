@@ -1,6 +1,7 @@
 """Command line, installed as the console script ``pviaduct`` (the same as ``python -m
 pviaduct_lite``; ``pviaduct --version``): ``pviaduct
-{bands,seismic,example,timedomain,stability} --json FILE [--param NAME=VALUE ...]`` and
+{bands,seismic,example,timedomain,stability} --json FILE [--param NAME=VALUE ...]``
+(``example`` also ``[--setting converged|paper]``) and
 ``pviaduct sweep --grid NAME=START:STOP:COUNT
 ... --out DIR [--workers N] [--scheduler ADDR] [--setting converged|paper]``."""
 
@@ -59,12 +60,25 @@ def cmd_seismic(args: argparse.Namespace) -> dict:
 
 
 def cmd_example(args: argparse.Namespace) -> dict:
+    """The paper's example (chapter 7): the paper's parameters with ``--path`` and
+    ``--eps``, or a named setting of the sweep (``--setting``, chapter 9) whose
+    parameters and numerics ``--param``, ``--path`` and ``--eps`` then change."""
+    from ..studies.claims import setting
     from ..studies.example import run_example, to_json
 
-    p = _params(args)
-    if args.eps < 0:
-        raise ParameterError(f"--eps = {args.eps} must be >= 0 (1/s)")
-    return to_json(run_example(p, eps=args.eps, path=args.path))
+    if args.setting is None:
+        p, path, eps = _params(args), "samples", 0.0
+    else:
+        base, numerics = setting(args.setting)
+        p, path, eps = base.with_strings(args.param or []), numerics.path, numerics.eps
+    path = path if args.path is None else args.path
+    eps = eps if args.eps is None else args.eps
+    if eps < 0:
+        raise ParameterError(f"--eps = {eps} must be >= 0 (1/s)")
+    out = to_json(run_example(p, eps=eps, path=path))
+    out["setting"] = args.setting
+    out["path"] = path
+    return out
 
 
 def cmd_timedomain(args: argparse.Namespace) -> dict:
@@ -151,11 +165,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub.add_parser("seismic", parents=[common], help="seismic response of the cell")
     e = sub.add_parser("example", parents=[common],
                        help="the paper's numerical example: both vehicles, both planes")
-    e.add_argument("--path", choices=["samples", "integral"], default="samples",
-                   help="path coefficients: the paper's DFT of the samples, or the "
-                        "integrated path (the converged alternative, chapter 8)")
-    e.add_argument("--eps", type=float, default=0.0,
-                   help="exponential window of the frequency integral, 1/s (0 = the paper)")
+    e.add_argument("--setting", choices=["converged", "paper"], default=None,
+                   help="a named setting of the sweep (chapter 9): converged (k_c = 3e8 "
+                        "N/m, the integrated path, eps = 0.3 1/s, 8001 frequencies) or "
+                        "paper (the rigid contact and the 60-sample DFT on that grid); "
+                        "--param, --path and --eps apply on top")
+    e.add_argument("--path", choices=["samples", "integral"], default=None,
+                   help="path coefficients: the paper's DFT of the samples (default), or "
+                        "the integrated path (the converged alternative, chapter 8)")
+    e.add_argument("--eps", type=float, default=None,
+                   help="exponential window of the frequency integral, 1/s (default 0, "
+                        "the paper; a setting's own with --setting)")
     td = sub.add_parser("timedomain", parents=[common],
                         help="finite viaduct in the time domain against the periodic method "
                              "(defaults: alpha=1, beta=0.5, eta=0.1 s, k_c=1e9 N/m)")
