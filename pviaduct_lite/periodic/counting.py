@@ -82,10 +82,10 @@ def count_line(fv, models, eps: float, n_points: int = 12, max_points: int = 400
                divide: bool = True) -> dict:
     """The count of :func:`~pviaduct_lite.periodic.stability.windings` with the roots
     reached on the way (module doc).  Per model (count, sigma on the line, g D there,
-    the reached roots below the line with D' and |D'' / 2 D'| there, from Muller's
-    last parabola [(r, (D'(r), |D''/2D'|(r)))]), or the
-    reason (str) why its count is not decided; the reached roots come first, then the
-    mirrors divided out with them.  ``divide=False``: refinement only."""
+    the reached roots below the line with D' and |D'' / 2 D'| there from Muller's last
+    parabola, [(r, (D'(r), |D'' / 2 D'|(r)))]), or the reason (str) why its count is
+    not decided; the reached roots come first, then the mirrors divided out with
+    them.  ``divide=False``: refinement only."""
     if not eps > 0:
         raise ValueError(f"eps = {eps} must be > 0 (1/s)")
     models = tuple(models)
@@ -176,8 +176,8 @@ def _divide(fv, m, eps, sr, arr, fast, found, tried, om1) -> bool:
         start = ([sr[q] - 1j * eps for q in near], [arr[q] for q in near])
         try:
             r, slope, half = muller(_Divided(fv, [f[0] for f in found]), m,
-                              complex(sr[near[-1]], -eps), tol=COUNT_TOL,
-                              max_iter=COUNT_MULLER_ITER, start=start)
+                                    complex(sr[near[-1]], -eps), tol=COUNT_TOL,
+                                    max_iter=COUNT_MULLER_ITER, start=start)
         except ValueError:
             continue
         if abs(r.imag + eps) < NEAR_LINE * eps:

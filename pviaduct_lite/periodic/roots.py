@@ -112,7 +112,8 @@ def secant_root(fv, model: str, sigma0: complex, h: float,
     if slope is not None and slope != 0:
         newton = x0 - f0 / complex(slope)
         # a step no longer than the growth itself (the truncation moves it by per cent)
-        if 0 < -newton.imag <= MAX_GROWTH and abs(newton - x0) <= max(abs(x0.imag), 50 * abs(h)):
+        short = abs(newton - x0) <= max(abs(x0.imag), 50 * abs(h))
+        if 0 < -newton.imag <= MAX_GROWTH and short:
             x1 = newton
     f1 = fv.characteristic(model, x1)
     for _ in range(max_iter):
