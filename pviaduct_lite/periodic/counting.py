@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rigid_path import deflation
+from .rigid_path import deflation, periodic_factor
 from .roots import COUNT_TOL, DISTINCT, muller
 
 #: a reached root closer to the line than this fraction of eps is not divided out:
@@ -49,16 +49,6 @@ COUNT_MULLER_ITER = 5
 MIN_HALVINGS = 2
 
 
-def root_factor(T: float, roots, sigma) -> np.ndarray:
-    """prod_r (1 - e^{-i (sigma - r) T}): periodic in Re sigma with period 2 pi / T,
-    zero at every r + n 2 pi / T, tending to 1 deep below the axis."""
-    sigma = np.asarray(sigma, complex)
-    g = np.ones_like(sigma)
-    for r in roots:
-        g = g * (1 - np.exp(-1j * (sigma - r) * T))
-    return g
-
-
 def periodic_distance(a: complex, b: complex, period: float) -> float:
     """|a - b| with Re taken modulo ``period`` (rad/s)."""
     dx = (a.real - b.real) % period
@@ -73,9 +63,12 @@ class _Divided:
         self.fv, self.roots = fv, list(roots)
         self.T = fv.p.L / fv.p.v
 
+    def factor(self, model, sigma):
+        """g / prod g_r at sigma."""
+        return deflation(self.fv.p, model, sigma) / periodic_factor(self.T, self.roots, sigma)
+
     def characteristic(self, model, sigma):
-        g = deflation(self.fv.p, model, sigma) / root_factor(self.T, self.roots, sigma)
-        return complex(self.fv.characteristic(model, sigma) * g)
+        return complex(self.fv.characteristic(model, sigma) * self.factor(model, sigma))
 
 
 def count_line(fv, models, eps: float, n_points: int = 12, max_points: int = 400,
@@ -103,7 +96,7 @@ def count_line(fv, models, eps: float, n_points: int = 12, max_points: int = 400
         for m in models:
             if m in why:
                 continue
-            arr = np.array(d[m]) / root_factor(T, [f[0] for f in found[m]],
+            arr = np.array(d[m]) / periodic_factor(T, [f[0] for f in found[m]],
                                                np.array(sr) - 1j * eps)
             if not np.all(np.isfinite(arr)) or np.any(arr == 0):
                 why[m] = (f"D vanishes or is not finite on the line Im sigma = -{eps:g}: "
@@ -145,7 +138,7 @@ def count_line(fv, models, eps: float, n_points: int = 12, max_points: int = 400
         below = [(r, s) for r, s, hit in sorted(found[m], key=lambda f: not f[2])
                  if r.imag < -eps]
         d_arr = np.array(d[m])
-        dd = d_arr / root_factor(T, [f[0] for f in found[m]], np.array(sr) - 1j * eps)
+        dd = d_arr / periodic_factor(T, [f[0] for f in found[m]], np.array(sr) - 1j * eps)
         turns = np.sum(np.angle(dd[1:] / dd[:-1])) / (2 * np.pi)
         count = int(round(-turns)) + len(below)
         if abs(turns - round(turns)) > 0.1 or count < 0:
@@ -174,10 +167,11 @@ def _divide(fv, m, eps, sr, arr, fast, found, tried, om1) -> bool:
         pts = sorted([i, i + 1], key=lambda q: -abs(arr[q]))
         near = [third] + pts
         start = ([sr[q] - 1j * eps for q in near], [arr[q] for q in near])
+        divided = _Divided(fv, [f[0] for f in found])
         try:
-            r, slope, half = muller(_Divided(fv, [f[0] for f in found]), m,
-                                    complex(sr[near[-1]], -eps), tol=COUNT_TOL,
-                                    max_iter=COUNT_MULLER_ITER, start=start)
+            r, slope, half = muller(divided, m, complex(sr[near[-1]], -eps),
+                                    tol=COUNT_TOL, max_iter=COUNT_MULLER_ITER,
+                                    start=start)
         except ValueError:
             continue
         if abs(r.imag + eps) < NEAR_LINE * eps:
@@ -187,8 +181,8 @@ def _divide(fv, m, eps, sr, arr, fast, found, tried, om1) -> bool:
             continue
         # the slope and curvature of D itself: Muller ran on F = h D, h = g / prod g_r,
         # so at the root D' = F' / h and D'' / 2 D' = F'' / 2 F' - h' / h
-        def h(z, _roots=[f[0] for f in found]):
-            return complex(deflation(fv.p, m, z) / root_factor(fv.p.L / fv.p.v, _roots, z))
+        def h(z):
+            return complex(divided.factor(m, z))
         dz = 1e-6 * max(1.0, abs(r))
         log_dh = (h(r + dz) - h(r - dz)) / (2 * dz * h(r))
         d1 = complex(slope / h(r))

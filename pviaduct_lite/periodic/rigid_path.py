@@ -34,16 +34,23 @@ def rigid_path_frequencies(p: Parameters, model: str) -> NDArray:
     return np.sort_complex(roots[roots.real > 0])
 
 
+def periodic_factor(T: float, zeros, sigma) -> NDArray:
+    """prod_r (1 - e^{-i (sigma - r) T}) over ``zeros`` r: periodic in Re sigma with
+    period 2 pi / T, zero at every r + n 2 pi / T, tending to 1 deep below the axis
+    (the deflation below, and the roots the count divides out,
+    :mod:`~pviaduct_lite.periodic.counting`)."""
+    sigma = np.asarray(sigma, complex)
+    g = np.ones_like(sigma)
+    for r in zeros:
+        g = g * (1 - np.exp(-1j * (sigma - r) * T))
+    return g
+
+
 def deflation(p: Parameters, model: str, sigma) -> NDArray:
     """g(sigma) = prod_r (1 - e^{-i (sigma - p_r) T}) over the rigid-path frequencies
     p_r and their mirrors -conj(p_r) (:func:`rigid_path_frequencies`): zero at every
     p_r + n Omega_1, periodic in Re sigma, tending to 1 deep below the axis.  D has its
     poles there (det A_0 = 0), on or above the real axis; g D has none, turns slower
     along a line just below the axis, and winds as D does (g has no zero below)."""
-    T = p.L / p.v
-    sigma = np.asarray(sigma, complex)
-    g = np.ones_like(sigma)
-    for w in rigid_path_frequencies(p, model):
-        for q in (w, -np.conj(w)):
-            g = g * (1 - np.exp(-1j * (sigma - q) * T))
-    return g
+    poles = [q for w in rigid_path_frequencies(p, model) for q in (w, -np.conj(w))]
+    return periodic_factor(p.L / p.v, poles, sigma)

@@ -34,6 +34,11 @@ COUNT_TOL = 1e-3
 #: two roots reached closer than this fraction of Omega_1 are one root reached twice
 DISTINCT = 1e-3
 
+#: the secant's first iterate stands without its evaluation only where its step is
+#: below this many tolerances (:func:`secant_root`); the verdict's mode is then taken
+#: within as many tolerances of the root
+ACCEPT_STEPS = 5
+
 
 def polish_tolerance(scale: float) -> float:
     """The secant's tolerance of :func:`polish_root` (rad/s) for a growth ``scale`` (1/s)."""
@@ -126,7 +131,7 @@ def secant_root(fv, model: str, sigma0: complex, h: float,
                              "root there")
         if abs(x2 - x1) < tol:
             return x2
-        if (curvature is not None and abs(x2 - x1) < 5 * tol
+        if (curvature is not None and abs(x2 - x1) < ACCEPT_STEPS * tol
                 and curvature * abs(x2 - x0) * abs(x2 - x1) < 0.5 * tol):
             return x2
         curvature = None           # the estimate serves the first iterate only

@@ -51,7 +51,7 @@ from .frequency_integral import BATCH, contact_responses
 from .interaction import interaction_matrix
 from .receptance import MovingLoadCell
 from .rigid_path import deflation, rigid_path_frequencies
-from .roots import (COUNT_TOL, DISTINCT, MAX_GROWTH,  # noqa: F401 (API)
+from .roots import (ACCEPT_STEPS, COUNT_TOL, DISTINCT, MAX_GROWTH,  # noqa: F401 (API)
                     muller, polish_root, polish_tolerance, refine_root, secant_root)
 from .sampling import fourier_samples, harmonics_for, path_coefficients, path_frequencies, sampling
 
@@ -296,7 +296,7 @@ def _verdict(fv, model, eps, n_points, line, polish) -> LeastStable:
     # that lies within the polish's last step of the root (the harmonic of the largest
     # force coefficient does not change over so short a step)
     last = getattr(final, "_last", ())
-    near = 5 * polish_tolerance(max(abs(best.imag), eps))
+    near = ACCEPT_STEPS * polish_tolerance(max(abs(best.imag), eps))
     at = last[0] if last and abs(last[0] - best) < near else best
     om, f = final.mode(model, at)
     k = int(np.argmax(np.abs(f)))
@@ -311,7 +311,7 @@ def _reach(fv, model, eps, n_points, count, sig, d, reached) -> dict[complex, tu
     """Up to ``count`` distinct roots below the line, {root: (D', |D'' / 2 D'|) there at
     this setting}: those the count reached, then by Muller from the seeds."""
     om1 = 2 * np.pi * fv.p.v / fv.p.L
-    roots: dict[complex, complex] = dict(reached[:count])
+    roots: dict[complex, tuple] = dict(reached[:count])
     if len(roots) >= count:
         return roots
     a = np.abs(d)
