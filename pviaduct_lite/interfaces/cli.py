@@ -170,9 +170,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "N/m, the integrated path, eps = 0.3 1/s, 8001 frequencies) or "
                         "paper (the rigid contact and the 60-sample DFT on that grid); "
                         "--param, --path and --eps apply on top")
-    e.add_argument("--path", choices=["samples", "integral"], default=None,
-                   help="path coefficients: the paper's DFT of the samples (default), or "
-                        "the integrated path (the converged alternative, chapter 8)")
+    e.add_argument("--path", choices=["samples", "integral", "jump"], default=None,
+                   help="path coefficients: the paper's DFT of the samples (default), "
+                        "the integrated path (chapter 8), or the integrated path with "
+                        "the force's jump at the joint as an unknown (chapter 11; a "
+                        "finite k_c)")
     e.add_argument("--eps", type=float, default=None,
                    help="exponential window of the frequency integral, 1/s (default 0, "
                         "the paper; a setting's own with --setting)")
@@ -183,7 +185,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     td.add_argument("--plane", choices=["in", "out", "both"], default="in")
     td.add_argument("--steps-per-sample", type=int, default=4,
                     help="time steps per contact sample (dt = 2 h / v / this)")
-    td.add_argument("--path", choices=["samples", "integral"], default="integral",
+    td.add_argument("--path", choices=["samples", "integral", "jump"], default="integral",
                     help="path coefficients of the periodic method (the paper's: samples)")
     td.add_argument("--absorbing", type=int, default=0,
                     help="absorbing spans at each end (out-of-plane pass bands)")

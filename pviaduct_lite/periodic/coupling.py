@@ -18,14 +18,15 @@ from numpy.typing import NDArray
 
 from .cell import Cell, build_cell
 from .frequency_integral import ContactResponse, contact_response, contact_responses
-from .interaction import Interaction, solve_interaction
+from .interaction import (Interaction, JointJump, jump_tail, sawtooth_coefficients,
+                          solve_interaction)
 from ..model.material import Modulus
 from ..model.parameters import Parameters
 from ..model.planes import check_plane
 from .rayleigh import SeismicTrace, seismic_trace
 from .receptance import MovingLoadCell
 from .sampling import (fourier_samples, harmonics_for, path_coefficients, path_frequencies,
-                       sampling, series)
+                       sampling, series, unit_path_coefficients)
 from .seismic import CellResponse, seismic_response
 
 
@@ -111,7 +112,7 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         The assembled cell of this plane (built here once otherwise).
     trace : SeismicTrace, optional
         The seismic wave along the viaduct (default that of ``p``).
-    path : {'samples', 'integral'}
+    path : {'samples', 'integral', 'jump'}
         How the path's Fourier coefficients s_k, c[j, k] are taken: 'samples' is the
         paper's DFT of the 60 contact samples; 'integral' integrates the interpolated
         path over the span, the sample just before the joint included
@@ -119,14 +120,22 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         the path makes at every joint does not alias; the force is then k_c (z - w) from
         the smooth motion z of the body in contact (a series) and the exact displacement
         w under it, instead of the force's own series (which overshoots at the step).
+        'jump' is 'integral' with the force's jump at the joint as one more unknown
+        (:class:`~pviaduct_lite.periodic.interaction.JointJump`; a finite k_c only):
+        the force is the series of its smooth part plus J times the sawtooth, exact at
+        every harmonic, and the beam's response to it is exact too.
     acceleration : bool
         Also the deck acceleration under the vehicle (``ModelResult.acceleration``):
         the wave's -omega_s^2 u_s plus sum_j f_j d^2 chi_j/dt^2 at the fixed beam point
         (a ``contact`` given must then carry ``chi_tt``).
     """
     check_plane(plane)
-    if path not in ("samples", "integral"):
-        raise ValueError(f"path = {path!r}; use 'samples' (the paper's DFT) or 'integral'")
+    if path not in ("samples", "integral", "jump"):
+        raise ValueError(f"path = {path!r}; use 'samples' (the paper's DFT), 'integral' "
+                         "or 'jump'")
+    if path == "jump" and not np.isfinite(p.k_c):
+        raise ValueError("path = 'jump' needs a contact spring, k_c finite (N/m): with a "
+                         "rigid contact the force is not a jump but an impulse at the joint")
     trace = seismic_trace(p) if trace is None else trace
     cell = build_cell(p, plane, modulus) if cell is None else cell
     units = _UnitLoads(p, plane, cell, trace, path, eps, acceleration, contact)
@@ -134,8 +143,9 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     cr = seismic_response(p, plane, trace, cell=cell)
     x, t = units.contact.x, units.contact.t
     us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
+    us_full = us
     s_hat = pc.coefficients(us, trace.psi_dot, units.j)
-    c = pc.coefficients(units.contact.chi, trace.psi_dot, units.j).T      # c[j, k]
+    c = pc.unit_coefficients(units.contact.chi, trace.psi_dot, units.j).T  # c[j, k]
     contact = units.contact
     if pc.has_end:                 # the results at the paper's 60 samples
         x, t, us = x[:-1], t[:-1], us[:-1]
@@ -144,12 +154,19 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
                       j=units.j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr,
                       path_contact=units.contact)
+    jump = (_joint_jump(p, pc, units.contact, units.j, trace.psi_dot, us_full)
+            if units.jump else None)
     for m in models:
-        it = solve_interaction(p, m, units.j, c, s_hat, omega_k)
-        induced = contact.chi @ it.f_hat
+        it = solve_interaction(p, m, units.j, c, s_hat, omega_k, jump=jump)
+        induced = _induced(contact, it, contact.chi, contact.chi_jump)
         w = us + induced
-        force = pc.force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
-        accel = (out.seismic_acceleration + contact.chi_tt @ it.f_hat
+        if jump is None:
+            force = pc.force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
+        else:
+            w_hat = s_hat + c.T @ it.smooth + it.jump * jump.c_s
+            force = _jump_force(p, m, out.series, out.t, out.psi_dot, it, w_hat, w)
+        accel = (out.seismic_acceleration + _induced(contact, it, contact.chi_tt,
+                                                     contact.chi_jump_tt)
                  if acceleration else None)
         out.models[m] = ModelResult(it, force, w, induced, accel)
     if units.with_weight:
@@ -166,6 +183,7 @@ class _PathRule:
     integral: bool
     has_end: bool
     t: NDArray                 # the contact samples' times, s (with the end, if given)
+    demodulate: bool = False   # the unit responses by their own harmonic (path 'jump')
 
     @property
     def n(self) -> int:
@@ -176,6 +194,14 @@ class _PathRule:
     def coefficients(self, values: NDArray, psi_dot: float, jj: NDArray) -> NDArray:
         take = path_coefficients if self.integral else fourier_samples
         return take(values[:self.n], self.t[:self.n], psi_dot, self.p.v, self.p.L, jj)
+
+    def unit_coefficients(self, chi: NDArray, psi_dot: float, jj: NDArray) -> NDArray:
+        """c[k, j] of the unit-load responses (columns j = jj): as :meth:`coefficients`,
+        or (path 'jump') each column interpolated without its own harmonic
+        (:func:`~pviaduct_lite.periodic.sampling.unit_path_coefficients`)."""
+        if self.demodulate:
+            return unit_path_coefficients(chi, self.t, psi_dot, self.p.v, self.p.L, jj)
+        return self.coefficients(chi, psi_dot, jj)
 
     def force_samples(self, f_hat: NDArray, w_hat: NDArray, w: NDArray,
                       series_of) -> NDArray:
@@ -195,7 +221,8 @@ class _UnitLoads:
     def __init__(self, p: Parameters, plane: str, cell: Cell, trace: SeismicTrace,
                  path: str, eps: float, acceleration: bool,
                  contact: ContactResponse | None) -> None:
-        integral = path == "integral"
+        integral = path in ("integral", "jump")
+        self.jump = path == "jump"
         self.p, self.plane, self.eps, self.integral = p, plane, eps, integral
         self.j = harmonics_for(p.n_harmonics, sampling(p).samples_per_span)
         self.with_weight = p.include_weight and plane == "in"
@@ -211,10 +238,13 @@ class _UnitLoads:
             requests = ([(j, trace.psi_dot, acceleration)]
                         + ([(self.jw, 0.0, False)] if self.with_weight else []))
             contact, *rest = contact_responses(p, plane, requests, eps=eps,
-                                               cell_solver=self.mlc)
+                                               cell_solver=self.mlc, jump=self.jump)
             self.weight = rest[0] if rest else None
         elif not np.array_equal(contact.j, j):
             contact = contact.select(j)
+        if self.jump and contact.chi_jump is None:
+            raise ValueError("path = 'jump' needs contact responses with the sawtooth's "
+                             "(contact_responses(..., jump=True))")
         if acceleration and contact.chi_tt is None:
             raise ValueError("acceleration = True needs contact responses with chi_tt "
                              "(contact_response(..., acceleration=True))")
@@ -223,15 +253,16 @@ class _UnitLoads:
             raise ValueError("path = 'integral' needs contact responses with the span's "
                              "end (contact_response(..., with_end=True))")
         self.contact = contact
-        self.path = _PathRule(p, integral, has_end, contact.t)
+        self.path = _PathRule(p, integral, has_end, contact.t, demodulate=self.jump)
 
     def weight_responses(self) -> ContactResponse:
         """The weight family's unit-load responses (computed on first use)."""
         if self.weight is None:
             self.mlc = self.mlc or MovingLoadCell(self.cell, stride=self.p.dt_elements,
                                                   with_end=self.integral)
-            self.weight = contact_response(self.p, self.plane, self.jw, 0.0, eps=self.eps,
-                                           cell_solver=self.mlc)
+            self.weight = contact_responses(self.p, self.plane, [(self.jw, 0.0, False)],
+                                            eps=self.eps, cell_solver=self.mlc,
+                                            jump=self.jump)[0]
         return self.weight
 
 
@@ -240,17 +271,63 @@ def _weight_family(p: Parameters, models: tuple[str, ...], units: _UnitLoads,
     """The weight's force and displacement under each vehicle (in-plane, psi' = 0)."""
     c0 = units.weight_responses()
     jw = units.jw
-    cw = units.path.coefficients(c0.chi, 0.0, jw).T
+    cw = units.path.unit_coefficients(c0.chi, 0.0, jw).T
     chi0 = c0.chi[:len(t)]
 
     def weight_series(a: NDArray) -> NDArray:
         return series(a, jw, t, 0.0, p.v, p.L)
 
+    jump = (_joint_jump(p, units.path, c0, jw, 0.0, np.zeros(len(c0.t)))
+            if units.jump else None)
+    cj = None if c0.chi_jump is None else c0.chi_jump[:len(t)]
     out = {}
     for m in models:
         it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
-                               path_frequencies(jw, p.v, p.L), gravity=-p.g)
-        induced = chi0 @ it.f_hat
-        force = units.path.force_samples(it.f_hat, cw.T @ it.f_hat, induced, weight_series)
+                               path_frequencies(jw, p.v, p.L), gravity=-p.g, jump=jump)
+        induced = _induced(None, it, chi0, cj)
+        if jump is None:
+            force = units.path.force_samples(it.f_hat, cw.T @ it.f_hat, induced,
+                                             weight_series)
+        else:
+            w_hat = cw.T @ it.smooth + it.jump * jump.c_s
+            force = _jump_force(p, m, weight_series, t, 0.0, it, w_hat, induced)
         out[m] = ModelResult(it, force, induced, induced)
     return out
+
+
+def _joint_jump(p: Parameters, pc: "_PathRule", contact: ContactResponse, j: NDArray,
+                psi_dot: float, seismic: NDArray) -> JointJump:
+    """The joint's jump data (:class:`~pviaduct_lite.periodic.interaction.JointJump`)
+    from the contact responses with the span's both ends (first and last sample)."""
+    t = contact.t
+
+    def step(a: NDArray) -> NDArray:
+        """[a] = a(t_0+) - a(t_0-) of the periodic part a e^{-i psi' t}."""
+        return a[0] * np.exp(-1j * psi_dot * t[0]) - a[-1] * np.exp(-1j * psi_dot * t[-1])
+
+    return JointJump(sigma=sawtooth_coefficients(j, -p.xi0 / p.v, p.v, p.L),
+                     c_s=pc.coefficients(contact.chi_jump, psi_dot, j),
+                     d_chi=step(contact.chi), d_s=complex(step(contact.chi_jump)),
+                     d_seismic=complex(step(seismic)))
+
+
+def _induced(contact, it: Interaction, chi: NDArray, chi_jump: NDArray | None) -> NDArray:
+    """sum_j f_j chi_j: with the jump, the smooth part's harmonics and J chi_S."""
+    if it.jump is None:
+        return chi @ it.f_hat
+    return chi @ it.smooth + it.jump * chi_jump
+
+
+def _jump_force(p: Parameters, model: str, series_of, t: NDArray, psi_dot: float,
+                it: Interaction, w_hat: NDArray, w: NDArray) -> NDArray:
+    """The force at the samples with the joint's jump: k_c (z - w), w the displacement
+    under the vehicle (exact: every harmonic of the force acts through chi_j and chi_S)
+    and z the body's smooth motion, the series of z_k = w_k + f_k / k_c (|k| <= N) plus
+    the jump's harmonics beyond N through Newton's law (:func:`~pviaduct_lite.periodic.
+    interaction.jump_tail`; the body in contact is the whole mass, or the MSS's lower
+    mass).  The smooth part's own series would converge as 1/N: the force has a kink at
+    the joint besides its jump; z has neither."""
+    body = p.M if model == "mass" else p.M_w
+    tail = jump_tail(it.j, t, -p.xi0 / p.v, psi_dot, p.v, p.L, body)
+    z = series_of(w_hat + it.f_hat / p.k_c) + it.jump * tail
+    return p.k_c * (z - w)

@@ -40,6 +40,7 @@ from .cell import Cell, build_cell
 from ..model.material import Modulus
 from ..model.parameters import Parameters
 from ..model.planes import check_plane
+from .joint_load import JointLoad
 from .receptance import MovingLoadCell
 from .sampling import sampling
 
@@ -68,6 +69,10 @@ class ContactResponse:
     v: float
     L: float
     chi_tt: NDArray | None = None
+    #: (C,) the response to the joint's sawtooth load e^{i psi' t} S(t - t_0), S = 1/2 -
+    #: tau/T (:mod:`~pviaduct_lite.periodic.joint_load`), and its acceleration (C,)
+    chi_jump: NDArray | None = None
+    chi_jump_tt: NDArray | None = None
 
     @property
     def n_samples(self) -> int:
@@ -82,13 +87,17 @@ class ContactResponse:
         idx = [pos[int(jj)] for jj in j]
         return ContactResponse(x=self.x, t=self.t, j=np.asarray(j), chi=self.chi[:, idx],
                                psi_dot=self.psi_dot, v=self.v, L=self.L,
-                               chi_tt=None if self.chi_tt is None else self.chi_tt[:, idx])
+                               chi_tt=None if self.chi_tt is None else self.chi_tt[:, idx],
+                               chi_jump=self.chi_jump, chi_jump_tt=self.chi_jump_tt)
 
     def samples(self, n: int) -> "ContactResponse":
         """The first ``n`` contact samples (e.g. without the span's end sample)."""
+        def cut(a):
+            return None if a is None else a[:n]
         return ContactResponse(x=self.x[:n], t=self.t[:n], j=self.j, chi=self.chi[:n],
                                psi_dot=self.psi_dot, v=self.v, L=self.L,
-                               chi_tt=None if self.chi_tt is None else self.chi_tt[:n])
+                               chi_tt=cut(self.chi_tt), chi_jump=cut(self.chi_jump),
+                               chi_jump_tt=cut(self.chi_jump_tt))
 
 
 #: frequencies per vectorised block of a frequency integral (memory ~ BATCH * 50 kB)
@@ -152,13 +161,15 @@ def contact_responses(p: Parameters, plane: str,
                       requests: list[tuple[NDArray, float, bool]],
                       modulus: Modulus | None = None, eps: float = 0.0, batch: int = BATCH,
                       cell_solver: MovingLoadCell | None = None, cell: Cell | None = None,
-                      with_end: bool = False) -> list[ContactResponse]:
+                      with_end: bool = False, jump: bool = False) -> list[ContactResponse]:
     """Several :func:`contact_response` integrals over one frequency grid.
 
     ``requests`` holds (harmonics, psi_dot, acceleration) per integral, e.g. the
     seismic family (psi') and the weight family (psi' = 0) of one plane; the part of
     the cell's receptance that depends on the frequency only is computed once per
-    frequency block and shared.  Returns one ContactResponse per request.
+    frequency block and shared.  Returns one ContactResponse per request.  ``jump``
+    also integrates the response to the joint's sawtooth load (``chi_jump``, and
+    ``chi_jump_tt`` where the acceleration is asked; :mod:`~pviaduct_lite.periodic.joint_load`).
     """
     check_plane(plane)
     if eps < 0:
@@ -168,6 +179,7 @@ def contact_responses(p: Parameters, plane: str,
         cell = build_cell(p, plane, modulus) if cell is None else cell
         cell_solver = MovingLoadCell(cell, stride=p.dt_elements, with_end=with_end)
     mlc = cell_solver
+    joint = JointLoad(mlc) if jump else None
     t = (mlc.x - p.xi0) / p.v
     omega = grid.omega
     scale = grid.d_omega / (2 * np.pi * p.v)
@@ -176,13 +188,14 @@ def contact_responses(p: Parameters, plane: str,
         j = np.atleast_1d(np.asarray(harmonics, int))
         acc = np.zeros((len(t), len(j)), complex)
         jobs.append((j, _exponent(psi_dot, eps), acc,
-                     np.zeros_like(acc) if acceleration else None))
+                     np.zeros_like(acc) if acceleration else None,
+                     np.zeros((len(t), 1 + bool(acceleration)), complex) if jump else None))
     for s0 in range(0, len(omega), batch):
         w = omega[s0:s0 + batch]
         we = w - 1j * eps if eps else w            # the integration line
         fp = mlc.frequency_part(we)
         W = scale * np.exp(1j * np.outer(w, t) + eps * t[None, :])
-        for j, psi_dot, acc, acc_tt in jobs:
+        for j, psi_dot, acc, acc_tt, acc_jump in jobs:
             k0 = (we - psi_dot) / p.v
             kj = k0[:, None] - 2 * np.pi * j[None, :] / p.L
             phase = np.exp(1j * kj * p.xi0) if p.xi0 else None
@@ -195,6 +208,8 @@ def contact_responses(p: Parameters, plane: str,
                     acc_tt += a2
                 else:
                     acc += mlc.accumulate(fp, k0, j, W, phase)
+                if acc_jump is not None:
+                    _add_jump(acc_jump, joint, fp, k0, W, we, w, p.xi0)
             except np.linalg.LinAlgError as err:
                 raise np.linalg.LinAlgError(
                     f"the Floquet cell is singular at a frequency of [{w[0]:.6g}, {w[-1]:.6g}] "
@@ -202,14 +217,31 @@ def contact_responses(p: Parameters, plane: str,
                     "free wave of the viaduct moves with the load (a critical speed); use a "
                     f"lossy modulus, eps > 0, or change v or f_s ({err})") from None
     out = []
-    for j, psi_dot, acc, acc_tt in jobs:
-        if not (np.all(np.isfinite(acc)) and (acc_tt is None or np.all(np.isfinite(acc_tt)))):
+    for j, psi_dot, acc, acc_tt, acc_jump in jobs:
+        if not (np.all(np.isfinite(acc)) and (acc_tt is None or np.all(np.isfinite(acc_tt)))
+                and (acc_jump is None or np.all(np.isfinite(acc_jump)))):
             raise np.linalg.LinAlgError(
                 f"the frequency integral of eq. 3 is not finite (v = {p.v:g} m/s, psi' = "
                 f"{psi_dot:.6g} rad/s): a load harmonic meets an undamped resonance of the cell")
+        cj = (None, None) if acc_jump is None else (
+            acc_jump[:, 0], acc_jump[:, 1] if acc_tt is not None else None)
         out.append(ContactResponse(x=mlc.x, t=t, j=j, chi=acc, psi_dot=psi_dot, v=p.v, L=p.L,
-                                   chi_tt=acc_tt))
+                                   chi_tt=acc_tt, chi_jump=cj[0], chi_jump_tt=cj[1]))
     return out
+
+
+def _add_jump(acc: NDArray, joint: JointLoad, fp: dict, k0: NDArray, W: NDArray,
+              we: NDArray, w: NDArray, xi0: float) -> None:
+    """Add the frequency block's part of the sawtooth load's response (and, with a
+    second column, its acceleration) at the contact nodes: the load's phase is
+    e^{i k_0 xi0}, common to all its harmonics."""
+    hs = joint.sawtooth(fp, k0)                                    # (B, C)
+    if xi0:
+        hs = hs * np.exp(1j * k0 * xi0)[:, None]
+    acc[:, 0] += np.einsum("bc,bc->c", W, hs)
+    if acc.shape[1] > 1:
+        band = np.abs(w) <= 2 * np.pi * ACCELERATION_BAND_HZ
+        acc[:, 1] += np.einsum("bc,bc->c", -(band * we**2)[:, None] * W, hs)
 
 
 def response_at(p: Parameters, plane: str, harmonic: int, psi_dot: float, x: float,

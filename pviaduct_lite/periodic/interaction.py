@@ -42,7 +42,12 @@ class InteractionError(np.linalg.LinAlgError):
 
 @dataclass
 class Interaction:
-    """Solution of one vehicle model in one plane (SI units)."""
+    """Solution of one vehicle model in one plane (SI units).
+
+    With the joint's jump (:class:`JointJump`) ``f_hat`` holds the force's coefficients
+    |k| <= N with the sawtooth's part included (f_k = f~_k + J sigma_k) and ``jump``
+    the force's jump J at the joint (N); the force's harmonics above N are J sigma_k.
+    """
 
     model: str
     j: NDArray            # harmonics
@@ -50,6 +55,60 @@ class Interaction:
     g_hat: NDArray | None  # MSS spring force on the lower mass, N
     omega_k: NDArray      # Omega_k + psi', rad/s
     condition: float      # 2-norm condition number of the solved system
+    jump: complex | None = None   # the force's jump at the joint, N (periodic part)
+    smooth: NDArray | None = None  # f~_k: the coefficients without the sawtooth, N
+
+
+@dataclass
+class JointJump:
+    """The data of the joint's jump as one more unknown of eqs. 7-11 (issue 18).
+
+    The force's periodic part is sum_k f~_k e^{i Omega_k t} + J S(t - t_0), S the
+    sawtooth 1/2 - tau/T with jump +1 at the joint crossing t_0 = -xi0/v.  Its
+    beam displacement under the vehicle is J chi_S, whose path coefficients are
+    ``c_s``; ``sigma`` are S's own coefficients.  The extra equation is the wheel's
+    continuity across the joint: z = w + f/k_c does not step, so J = -k_c [w], with
+    [a] = a(t_0+) - a(t_0-) the jump of a periodic part; ``d_chi`` = [chi_j],
+    ``d_s`` = [chi_S] and ``d_seismic`` = [u_s] (m/N and m).
+    """
+
+    sigma: NDArray
+    c_s: NDArray
+    d_chi: NDArray
+    d_s: complex
+    d_seismic: complex
+
+
+def sawtooth_coefficients(j: NDArray, t0: float, v: float, L: float) -> NDArray:
+    """sigma_k = e^{-i Omega_k t_0} / (2 pi i k), sigma_0 = 0: the coefficients of
+    S(t - t_0), S = 1/2 - tau/T on (0, T), in the basis e^{i Omega_k t}."""
+    j = np.asarray(j)
+    nz = np.where(j == 0, 1, j)
+    return np.where(j == 0, 0.0, 1.0 / (2j * np.pi * nz)) * np.exp(
+        -2j * np.pi * j * v / L * t0)
+
+
+#: the harmonics |k| <= TAIL_HARMONICS of the wheel's part of the jump beyond N
+#: (:func:`jump_tail`); its terms fall as 1/k^3, so the rest is below 1e-9 of the tail
+TAIL_HARMONICS = 20000
+
+
+def jump_tail(j: NDArray, t: NDArray, t0: float, psi_dot: float, v: float, L: float,
+              mass: float) -> NDArray:
+    """The body's displacement per unit jump from the sawtooth's harmonics beyond those
+    solved: e^{i psi' t} sum_{k not in j} sigma_k e^{i Omega_k t} / (mass omega_k^2),
+    omega_k = Omega_k + psi' (Newton's law for the body in contact, m/N; the smooth
+    part's harmonics beyond j, which fall faster, are left out)."""
+    j = np.asarray(j)
+    k = np.arange(-TAIL_HARMONICS, TAIL_HARMONICS + 1)
+    k = k[(k < j.min()) | (k > j.max())]
+    Om = 2 * np.pi * k * v / L
+    a = sawtooth_coefficients(k, t0, v, L) / (mass * (Om + psi_dot) ** 2)
+    t = np.asarray(t, float)
+    out = np.empty(len(t), complex)
+    for i in range(0, len(t), 16):            # (16 x 40000) blocks
+        out[i:i + 16] = np.exp(1j * np.outer(t[i:i + 16], Om)) @ a
+    return np.exp(1j * psi_dot * t) * out
 
 
 def suspension_compliance(p: Parameters, omega: NDArray) -> NDArray:
@@ -81,7 +140,8 @@ def interaction_matrix(p: Parameters, model: str, c: NDArray, omega_k: NDArray) 
 
 def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDArray,
                       omega_k: NDArray, gravity: float = 0.0,
-                      max_condition: float = 1e12) -> Interaction:
+                      max_condition: float = 1e12,
+                      jump: JointJump | None = None) -> Interaction:
     """Solve the truncated interaction system for the force coefficients.
 
     Parameters
@@ -103,6 +163,11 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
         force (its mass) x gravity, harmonic k = 0.
     max_condition : float
         Larger condition numbers raise :class:`InteractionError`.
+    jump : JointJump, optional
+        Solve for the force's jump at the joint too (a finite k_c only): the unknowns
+        are f~_k and J, the equations those below for |k| <= N with f = f~ + J sigma and
+        z = s + c^T f~ + J c_s + f / k_c, and the wheel's continuity, scaled by k_c:
+        (1 + k_c [chi_S]) J + k_c [chi]^T f~ = -k_c [u_s].
 
     Notes
     -----
@@ -125,6 +190,8 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
         Mw, Mv = p.M_w, p.M_v
         rhs = np.concatenate([Mw * w2 * s + Mw * gravity * d0,
                               Mv * w2 * s + Mv * gravity * d0])
+    if jump is not None:
+        A, rhs = _with_jump(p, model, A, rhs, w2, jump, omega_k)
     cond = float(np.linalg.cond(A))
     if not np.isfinite(cond) or cond > max_condition:
         raise InteractionError(
@@ -132,6 +199,37 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
             f"{max_condition:g}): a harmonic omega_k = Omega_k + psi' sits on a resonance of "
             "the vehicle on the viaduct; change v or f_s")
     x = np.linalg.solve(A, rhs)
+    if jump is not None:
+        Jf, x = x[-1], x[:-1]
+        smooth = x[:J].copy()
+        x[:J] = x[:J] + Jf * jump.sigma
+        g = None if model == "mass" else x[J:]
+        return Interaction(model, j, x[:J], g, np.asarray(omega_k), cond, Jf, smooth)
     if model == "mass":
         return Interaction("mass", j, x, None, np.asarray(omega_k), cond)
     return Interaction("mss", j, x[:J], x[J:], np.asarray(omega_k), cond)
+
+
+def _with_jump(p: Parameters, model: str, A: NDArray, rhs: NDArray, w2: NDArray,
+               jump: JointJump, omega_k: NDArray) -> tuple[NDArray, NDArray]:
+    """The system of :func:`solve_interaction` with the joint's jump J as the last
+    unknown (see there): its column and the continuity row."""
+    if not np.isfinite(p.k_c):
+        raise ValueError("the joint's jump needs a contact spring (k_c finite): with a "
+                         "rigid contact the wheel follows the beam's step, which needs an "
+                         "impulse, not a jump of the force")
+    J = len(omega_k)
+    z = jump.c_s + jump.sigma / p.k_c        # the wheel's motion per unit J
+    if model == "mass":
+        col = jump.sigma - p.M * w2 * z
+        row = p.k_c * jump.d_chi
+    else:
+        col = np.concatenate([jump.sigma - p.M_w * w2 * z, -p.M_v * w2 * z])
+        row = np.concatenate([p.k_c * jump.d_chi, np.zeros(J)])
+    n = A.shape[0]
+    out = np.zeros((n + 1, n + 1), complex)
+    out[:n, :n] = A
+    out[:n, n] = col
+    out[n, :n] = row
+    out[n, n] = 1.0 + p.k_c * jump.d_s
+    return out, np.concatenate([rhs, [-p.k_c * jump.d_seismic]])

@@ -130,6 +130,14 @@ def path_coefficients(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L
     wave) does not alias its slowly decaying high harmonics into the low ones.
     ``values`` has the samples along its first axis; trailing axes go together.
     """
+    W, T = _panel_weights(path_frequencies(j, v, L), t)
+    # the smooth part values e^{-i psi' t} is interpolated
+    return (W @ _without_phase(values, t, psi_dot)) / T
+
+
+def _panel_weights(Om: NDArray, t: NDArray) -> tuple[NDArray, float]:
+    """W (len(Om), n + 1) and T with int_{t_0}^{t_0 + T} q(t) e^{-i Om t} dt = W @ q(t_i) for
+    the piecewise-quadratic interpolant q of the n + 1 samples (:func:`path_coefficients`)."""
     t = np.asarray(t, float)
     n = len(t) - 1
     if n < 2 or n % 2:
@@ -137,15 +145,33 @@ def path_coefficients(values: ArrayLike, t: NDArray, psi_dot: float, v: float, L
     dt = (t[-1] - t[0]) / n
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise ValueError("path_coefficients needs equally spaced times")
-    T = n * dt
     xg, wg = _GAUSS16
     s = 0.5 * (xg + 1.0)                                  # in [0, 1] over a panel of 2 dt
     # quadratic Lagrange basis on the panel's nodes s = 0, 1/2, 1
     basis = np.stack([2 * (s - 0.5) * (s - 1.0), -4 * s * (s - 1.0), 2 * s * (s - 0.5)])
-    Om = path_frequencies(j, v, L)
-    W = np.zeros((len(Om), n + 1), complex)               # a_k = W[k] . base / T
+    W = np.zeros((len(Om), n + 1), complex)
     for m in range(n // 2):
         tq = t[2 * m] + 2 * dt * s                        # the panel's Gauss points
         W[:, 2 * m:2 * m + 3] += (np.exp(-1j * np.outer(Om, tq)) * (wg * dt)) @ basis.T
-    # the smooth part values e^{-i psi' t} is interpolated
-    return (W @ _without_phase(values, t, psi_dot)) / T
+    return W, n * dt
+
+
+def unit_path_coefficients(chi: NDArray, t: NDArray, psi_dot: float | complex, v: float,
+                           L: float, j: NDArray) -> NDArray:
+    """:func:`path_coefficients` of the unit-load responses chi (n + 1, J), column i the
+    response to harmonic j[i], at the harmonics k = j: (K, J).
+
+    Each column is interpolated after removing its own harmonic, chi_j e^{-i(psi' +
+    Omega_j) t}, and integrated against e^{-i(Omega_k - Omega_j) t}.  The response to
+    the moving harmonic j is mostly e^{i(psi' + Omega_j) t} times a function that varies
+    over the span (the load's own frequency, seen from the moving contact), so what is
+    interpolated is smooth; interpolating chi_j e^{-i psi' t} itself would sample a
+    harmonic of 2 samples per period at |j| = N = n/2.
+    """
+    j = np.asarray(j)
+    t = np.asarray(t, float)
+    d = j[:, None] - j[None, :]                           # k - j
+    lo = d.min()
+    W, T = _panel_weights(path_frequencies(np.arange(lo, d.max() + 1), v, L), t)
+    g = _without_phase(chi, t, psi_dot) * np.exp(-1j * np.outer(t, path_frequencies(j, v, L)))
+    return np.einsum("kjs,sj->kj", W[d - lo], g) / T

@@ -196,15 +196,15 @@ def periodic_counterparts(r: TimeDomainResult, plane: str, variants: dict[str, d
     unit-load responses (they depend on neither the contact spring, nor the vehicle,
     nor the path rule, nor N below the largest).
 
-    ``variants`` maps a label to keyword changes: ``path`` ('integral', default, or
-    'samples'), ``n_harmonics`` (N), ``k_c`` (N/m); each is
+    ``variants`` maps a label to keyword changes: ``path`` ('integral', default,
+    'samples' or 'jump'), ``n_harmonics`` (N), ``k_c`` (N/m); each is
     :func:`~pviaduct_lite.periodic.coupling.vehicle_response` with the window ``eps`` (1/s) for
     the crossing of ``r`` (the vehicle at xi0 = -v t_enter).  Returns label ->
     PlaneResult.
     """
     from ..periodic.cell import build_cell
     from ..periodic.coupling import vehicle_response
-    from ..periodic.frequency_integral import contact_response
+    from ..periodic.frequency_integral import contact_responses
     from ..periodic.receptance import MovingLoadCell
     from ..periodic.sampling import harmonics_for, sampling
 
@@ -219,9 +219,10 @@ def periodic_counterparts(r: TimeDomainResult, plane: str, variants: dict[str, d
     big = p.replace(n_harmonics=n_max)
     cell = build_cell(p, plane)
     j = harmonics_for(n_max, sampling(big).samples_per_span)
-    contact = contact_response(big, plane, j, r.trace.psi_dot, eps=eps,
-                               cell_solver=MovingLoadCell(cell, stride=p.dt_elements,
-                                                          with_end=True))
+    jump = any(v.get("path") == "jump" for v in variants.values())
+    contact = contact_responses(big, plane, [(j, r.trace.psi_dot, False)], eps=eps,
+                                cell_solver=MovingLoadCell(cell, stride=p.dt_elements,
+                                                           with_end=True), jump=jump)[0]
     models = vehicle_models(r.columns)
     out = {}
     for label, v in variants.items():
