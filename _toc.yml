@@ -6,7 +6,7 @@ parts:
     chapters:
       - file: book/model
   - caption: Chapters
-    numbered: true          # chapter numbers 1-10, figures numbered per chapter (Fig. 7.2)
+    numbered: true          # chapter numbers 1-11, figures numbered per chapter (Fig. 7.2)
     chapters:
       - file: notebooks/01_cole_cole
       - file: notebooks/02_elements
@@ -20,6 +20,7 @@ parts:
           - file: notebooks/08b_beyond
       - file: notebooks/09_claim_map
       - file: notebooks/10_stability
+      - file: notebooks/11_stiff_contact
   - caption: Reference
     chapters:
       - file: book/parameters

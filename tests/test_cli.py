@@ -67,6 +67,13 @@ def test_bad_parameters_fail_with_a_clear_message(tmp_path, args, needle):
     assert not (tmp_path / "x.json").exists()
 
 
+def test_the_jump_path_refuses_the_rigid_contact(tmp_path):
+    # the paper's rigid contact has no bounded force at a stepping joint (chapter 11)
+    r = run("example", "--json", str(tmp_path / "x.json"), "--path", "jump")
+    assert r.returncode == 2 and "k_c finite" in r.stderr
+    assert not (tmp_path / "x.json").exists()
+
+
 @pytest.mark.parametrize("args, needle", [
     (("--param", "alpha=0.18"), "alpha = 0.18 is outside the allowed range alpha = 1"),
     (("--param", "k_c=inf"), "k_c = inf"),

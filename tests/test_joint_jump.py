@@ -127,3 +127,17 @@ def test_the_jump_converges_fast_in_n(stiff):
     assert change("jump", "mss", "force") < 1e-2
     assert change("jump", "mss", "displacement") < 4e-3
     assert change("integral", "mss", "force") > 3e-2
+
+
+def test_jump_grid_keeps_the_window_and_doubles_the_band():
+    from pviaduct_lite.periodic.sampling import sampling
+    from pviaduct_lite.studies.stiff_contact import jump_grid
+
+    g = jump_grid(P)
+    a, b = sampling(P), sampling(g)
+    assert b.samples_per_span == 2 * a.samples_per_span
+    # 2 n_freq - 1 points on half the step: the window (2 n_freq - 1) dt / 2
+    assert_allclose(b.period, a.period * (1 - 0.5 / P.n_freq), rtol=1e-12)
+    assert_allclose(b.omega.max() * b.dt, np.pi * (1 - 1 / g.n_freq), rtol=1e-12)
+    with pytest.raises(ValueError, match="even dt_elements"):
+        jump_grid(g)

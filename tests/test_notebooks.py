@@ -59,6 +59,11 @@ SMOKE = {
                      "map_v": [80.0, 100.0], "map_kc": [3e8],
                      "td_points": [["out", 3e8, 100.0, ["mass", "mss"]],
                                    ["out", 3e8, 80.0, ["mass"]]]},
+    # the stiff contact: the truncation study at the check's contact and 1e10, three N;
+    # the time-domain check at its full 13 spans and steps (the goal's bound is asserted
+    # there: a coarser step's extrapolation is not within it) with one truncation
+    "11_stiff_contact": {"kc_values": [1e9, 1e10], "N_values": [10, 30, 60],
+                         "N_check": [30]},
 }
 
 

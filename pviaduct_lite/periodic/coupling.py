@@ -135,7 +135,8 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
                          "or 'jump'")
     if path == "jump" and not np.isfinite(p.k_c):
         raise ValueError("path = 'jump' needs a contact spring, k_c finite (N/m): with a "
-                         "rigid contact the force is not a jump but an impulse at the joint")
+                         "rigid contact the wheel would have to follow the beam's step at "
+                         "the joint, which no bounded force does (chapter 11)")
     trace = seismic_trace(p) if trace is None else trace
     cell = build_cell(p, plane, modulus) if cell is None else cell
     units = _UnitLoads(p, plane, cell, trace, path, eps, acceleration, contact)

@@ -216,8 +216,8 @@ def _with_jump(p: Parameters, model: str, A: NDArray, rhs: NDArray, w2: NDArray,
     unknown (see there): its column and the continuity row."""
     if not np.isfinite(p.k_c):
         raise ValueError("the joint's jump needs a contact spring (k_c finite): with a "
-                         "rigid contact the wheel follows the beam's step, which needs an "
-                         "impulse, not a jump of the force")
+                         "rigid contact the wheel would have to follow the beam's step, "
+                         "which no bounded force does (chapter 11)")
     J = len(omega_k)
     z = jump.c_s + jump.sigma / p.k_c        # the wheel's motion per unit J
     if model == "mass":

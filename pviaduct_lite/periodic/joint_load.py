@@ -97,21 +97,20 @@ class JointLoad:
         W = solve2(a - 1j * mul(dA, U))
         eL = np.exp(-1j * k0 * L)
         ph = 1.0 / eL
-        # the particular solutions at the end dofs: A (x = 0) and B (x = L, this cell's load)
-        outs = []
-        for Ua, Ub, ra, rb in self._residuals(U, W, g0, g1, e, eL, Z11, Z12, Z21, Z22):
-            r = np.zeros((len(k0), 9), complex)
-            r[:, m.A_bend] += ra.T
-            r[:, m.B_bend] += rb.T
-            Ksp = (m.K0_bb[None] + ph[:, None, None] * m.C_bb[None]
-                   + eL[:, None, None] * m.C_bb.T[None])
-            r -= np.einsum("bij,jb->bi", Ksp[:, :, m.A_bend], Ua)
-            r -= np.einsum("bij,jb->bi", Ksp[:, :, m.B_bend], Ub)
-            S = fp["S0"] + ph[:, None, None] * m.C_bb[None] + eL[:, None, None] * m.C_bb.T[None]
-            wb = np.linalg.solve(S, r[..., None])[..., 0]
-            wb = wb[:, np.concatenate([m.A_bend, m.B_bend])].T         # (4, B)
-            outs.append(wb)
-        (wb0, wb1) = outs
+        # the residual forces on the boundary dofs of both loads, one solve with the
+        # cell's condensed S (the Floquet springs Ksp act on the particular solution)
+        Ksp = (m.K0_bb[None] + ph[:, None, None] * m.C_bb[None]
+               + eL[:, None, None] * m.C_bb.T[None])
+        r = np.zeros((len(k0), 9, 2), complex)
+        for i, (Ua, Ub, ra, rb) in enumerate(
+                self._residuals(U, W, g0, g1, e, eL, Z11, Z12, Z21, Z22)):
+            r[:, m.A_bend, i] += ra.T
+            r[:, m.B_bend, i] += rb.T
+            r[:, :, i] -= (np.einsum("bij,jb->bi", Ksp[:, :, m.A_bend], Ua)
+                           + np.einsum("bij,jb->bi", Ksp[:, :, m.B_bend], Ub))
+        S = fp["S0"] + (Ksp - m.K0_bb[None])
+        wb = np.linalg.solve(S, r)[:, np.concatenate([m.A_bend, m.B_bend])]   # (B, 4, 2)
+        wb0, wb1 = wb[..., 0].T, wb[..., 1].T                           # (4, B) each
         xc = m.x[m.interior]
         T0 = fp["T0"]
         ex = np.exp(-1j * np.outer(k0, xc))                            # (B, C-1)
