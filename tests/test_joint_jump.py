@@ -141,3 +141,17 @@ def test_jump_grid_keeps_the_window_and_doubles_the_band():
     assert_allclose(b.omega.max() * b.dt, np.pi * (1 - 1 / g.n_freq), rtol=1e-12)
     with pytest.raises(ValueError, match="even dt_elements"):
         jump_grid(g)
+
+
+def test_the_weights_jump_is_real_and_carries_the_weight():
+    # the weight is a real load on a real structure: with the harmonic set symmetric,
+    # the jump and the force must come out real (a wrong phase of sigma_k or of chi_S
+    # would leave an imaginary part of the jump's size); the mean force is the weight
+    p = P.replace(n_freq=4001, k_c=1e9, include_weight=True, dt_elements=1)
+    r = vehicle_response(p, "in", eps=0.3, path="jump")
+    for m, body in (("mass", p.M), ("mss", p.M_w + p.M_v)):
+        it = r.weight[m].interaction
+        Q = body * p.g
+        assert abs(it.jump.imag) < 1e-9 * abs(it.jump)
+        assert np.abs(r.weight[m].force.imag).max() < 1e-9 * np.abs(r.weight[m].force).max()
+        assert_allclose(it.f_hat[it.j == 0].real, -Q, rtol=1e-12)

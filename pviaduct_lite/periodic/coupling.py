@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .cell import Cell, build_cell
-from .frequency_integral import ContactResponse, contact_response, contact_responses
+from .frequency_integral import ContactResponse, contact_responses
 from .interaction import (Interaction, JointJump, jump_tail, sawtooth_coefficients,
                           solve_interaction)
 from ..model.material import Modulus
@@ -121,9 +121,11 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         the smooth motion z of the body in contact (a series) and the exact displacement
         w under it, instead of the force's own series (which overshoots at the step).
         'jump' is 'integral' with the force's jump at the joint as one more unknown
-        (:class:`~pviaduct_lite.periodic.interaction.JointJump`; a finite k_c only):
-        the force is the series of its smooth part plus J times the sawtooth, exact at
-        every harmonic, and the beam's response to it is exact too.
+        (:class:`~pviaduct_lite.periodic.interaction.JointJump`; a finite k_c only; chapter
+        11): the beam's response to the jump's sawtooth is exact at every harmonic, the
+        unit responses' coefficients are taken without their own harmonic
+        (:func:`~pviaduct_lite.periodic.sampling.unit_path_coefficients`), and the force
+        is k_c (z - w) with the jump's harmonics beyond N in z (:func:`_jump_force`).
     acceleration : bool
         Also the deck acceleration under the vehicle (``ModelResult.acceleration``):
         the wave's -omega_s^2 u_s plus sum_j f_j d^2 chi_j/dt^2 at the fixed beam point
@@ -159,15 +161,15 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
             if units.jump else None)
     for m in models:
         it = solve_interaction(p, m, units.j, c, s_hat, omega_k, jump=jump)
-        induced = _induced(contact, it, contact.chi, contact.chi_jump)
+        induced = _induced(it, contact.chi, contact.chi_jump)
         w = us + induced
         if jump is None:
             force = pc.force_samples(it.f_hat, s_hat + c.T @ it.f_hat, w, out.series)
         else:
             w_hat = s_hat + c.T @ it.smooth + it.jump * jump.c_s
             force = _jump_force(p, m, out.series, out.t, out.psi_dot, it, w_hat, w)
-        accel = (out.seismic_acceleration + _induced(contact, it, contact.chi_tt,
-                                                     contact.chi_jump_tt)
+        accel = (out.seismic_acceleration
+                 + _induced(it, contact.chi_tt, contact.chi_jump_tt)
                  if acceleration else None)
         out.models[m] = ModelResult(it, force, w, induced, accel)
     if units.with_weight:
@@ -243,9 +245,11 @@ class _UnitLoads:
             self.weight = rest[0] if rest else None
         elif not np.array_equal(contact.j, j):
             contact = contact.select(j)
-        if self.jump and contact.chi_jump is None:
+        if self.jump and (contact.chi_jump is None
+                          or (acceleration and contact.chi_jump_tt is None)):
             raise ValueError("path = 'jump' needs contact responses with the sawtooth's "
-                             "(contact_responses(..., jump=True))")
+                             "(contact_responses(..., jump=True), with the acceleration "
+                             "if it is asked)")
         if acceleration and contact.chi_tt is None:
             raise ValueError("acceleration = True needs contact responses with chi_tt "
                              "(contact_response(..., acceleration=True))")
@@ -285,7 +289,7 @@ def _weight_family(p: Parameters, models: tuple[str, ...], units: _UnitLoads,
     for m in models:
         it = solve_interaction(p, m, jw, cw, np.zeros(len(jw)),
                                path_frequencies(jw, p.v, p.L), gravity=-p.g, jump=jump)
-        induced = _induced(None, it, chi0, cj)
+        induced = _induced(it, chi0, cj)
         if jump is None:
             force = units.path.force_samples(it.f_hat, cw.T @ it.f_hat, induced,
                                              weight_series)
@@ -312,7 +316,7 @@ def _joint_jump(p: Parameters, pc: "_PathRule", contact: ContactResponse, j: NDA
                      d_seismic=complex(step(seismic)))
 
 
-def _induced(contact, it: Interaction, chi: NDArray, chi_jump: NDArray | None) -> NDArray:
+def _induced(it: Interaction, chi: NDArray, chi_jump: NDArray | None) -> NDArray:
     """sum_j f_j chi_j: with the jump, the smooth part's harmonics and J chi_S."""
     if it.jump is None:
         return chi @ it.f_hat

@@ -56,7 +56,8 @@ class Numerics:
     """Solver settings of a point that are not model parameters.
 
     eps: exponential window of the frequency integral (1/s, chapter 5); path: the
-    path rule ('integral', confirmed by chapter 8, or the paper's 'samples');
+    path rule ('integral', confirmed by chapter 8, the paper's 'samples', or 'jump',
+    chapter 11's joint jump as an unknown, a finite k_c only);
     check_harmonics: the lower N whose results give the ``dN_*`` convergence check
     (None: 2N/3 rounded down, 20 for the paper's N = 30); stability: whether a point
     also holds the crossing's stability (chapter 10; a map over the wave alone has one
@@ -71,8 +72,9 @@ class Numerics:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.eps) and self.eps >= 0):
             raise ParameterError(f"eps = {self.eps} must be a finite window >= 0 (1/s)")
-        if self.path not in ("integral", "samples"):
-            raise ParameterError(f"path = {self.path!r}; use 'integral' or 'samples'")
+        if self.path not in ("integral", "samples", "jump"):
+            raise ParameterError(f"path = {self.path!r}; use 'integral', 'samples' or "
+                                 "'jump' (the joint's jump as an unknown, chapter 11)")
         c = self.check_harmonics
         if c is not None and (int(c) != c or c < 1):
             raise ParameterError(f"check_harmonics = {c} must be None or an integer >= 1")
@@ -335,7 +337,10 @@ def claim_point(p: Parameters, numerics: Numerics = CONVERGED_NUMERICS) -> dict[
                      acceleration=True)
     out = claim_quantities(ex, harmonic_check(ex, numerics.lower_n(p.n_harmonics)))
     if numerics.stability:
-        out.update(stability_quantities(p, path=numerics.path))
+        # the free vibration has no jump formulation yet: its determinant takes the
+        # integrated path under the jump-corrected forced crossing (chapter 11)
+        path = "integral" if numerics.path == "jump" else numerics.path
+        out.update(stability_quantities(p, path=path))
     return out
 
 
