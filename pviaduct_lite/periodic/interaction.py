@@ -24,6 +24,9 @@ the suspension compliance (lower spring in series with the upper spring and its
 parallel damper).  The paper's eq. 10 writes (Omega_j + psi')^2 where its own
 index is k: the derivation gives omega_k = Omega_k + psi' (the typo is fixed
 here).  An external force on the bodies (the weight) enters the right-hand side.
+
+With a contact spring the force steps at every joint; :class:`JointJump` makes that
+step one more unknown with the closed-form sawtooth shape (chapter 11).
 """
 
 from __future__ import annotations
@@ -61,7 +64,7 @@ class Interaction:
 
 @dataclass
 class JointJump:
-    """The data of the joint's jump as one more unknown of eqs. 7-11 (issue 18).
+    """The data of the joint's jump as one more unknown of eqs. 7-11 (chapter 11).
 
     The force's periodic part is sum_k f~_k e^{i Omega_k t} + J S(t - t_0), S the
     sawtooth 1/2 - tau/T with jump +1 at the joint crossing t_0 = -xi0/v.  Its
@@ -89,7 +92,8 @@ def sawtooth_coefficients(j: NDArray, t0: float, v: float, L: float) -> NDArray:
 
 
 #: the harmonics |k| <= TAIL_HARMONICS of the wheel's part of the jump beyond N
-#: (:func:`jump_tail`); its terms fall as 1/k^3, so the rest is below 1e-9 of the tail
+#: (:func:`jump_tail`); its terms fall as 1/k^3, so what is left out is (N / 20000)^2 of
+#: the tail: 2e-6 at N = 30, itself a small part of the body's motion
 TAIL_HARMONICS = 20000
 
 

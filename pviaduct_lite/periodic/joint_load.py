@@ -1,4 +1,4 @@
-"""The beam's response to a load that steps at every joint (the force's jump, issue 18).
+"""The beam's response to a load that steps at every joint (the force's jump, chapter 11).
 
 With a contact spring the force on the viaduct jumps at every joint (the beam under
 the wheel steps there).  Its periodic part is then a smooth function plus J times the
@@ -55,6 +55,11 @@ def first_moments(k: NDArray, h: float, sign: float) -> NDArray:
     return 0.5 * h * np.einsum("...g,g,g,gi->...i", e, wg, s, N)
 
 
+def _mul(M: NDArray, x: NDArray) -> NDArray:
+    """(2, 2, B) matrices times (2, B) vectors, per frequency."""
+    return np.einsum("ijb,jb->ib", M, x)
+
+
 class JointLoad:
     """Contact responses to the loads e^{-ik_0x} and x e^{-ik_0x} (x local to each cell)
     on the cell of a :class:`~pviaduct_lite.periodic.receptance.MovingLoadCell`.
@@ -90,11 +95,8 @@ class JointLoad:
             return np.stack([A[1, 1] * rhs[0] - A[0, 1] * rhs[1],
                              A[0, 0] * rhs[1] - A[1, 0] * rhs[0]]) / det
 
-        def mul(M, x):
-            return np.einsum("ijb,jb->ib", M, x)
-
         U = solve2(beta)
-        W = solve2(a - 1j * mul(dA, U))
+        W = solve2(a - 1j * _mul(dA, U))
         eL = np.exp(-1j * k0 * L)
         ph = 1.0 / eL
         # the residual forces on the boundary dofs of both loads, one solve with the
@@ -132,10 +134,7 @@ class JointLoad:
         """Per load (e^{-ikx}, then x e^{-ikx}): the particular solution at the end dofs
         A (x = 0) and B (x = L) and the residual forces of the cell's elements there."""
         h, L = self.mlc.h, self.mlc.p.L
-
-        def mul(M, x):
-            return np.einsum("ijb,jb->ib", M, x)
-
+        mul = _mul
         # e^{-ikx}: u_n = e^{-ikx_n} U
         ra = g0[:2] - mul(Z11, U) - mul(Z12, U / e)
         rb = eL * (e * g0[2:] - mul(Z21, e * U) - mul(Z22, U))
