@@ -52,6 +52,8 @@ def test_sawtooth_coefficients_and_the_bodys_tail():
                    0.0, P.v, P.L)
     z = inner + jump_tail(j, tau, 0.0, 0.0, P.v, P.L, M)
     x = tau / T
+    # the sum stops at |k| = TAIL_HARMONICS: the rest is 1 / (2 zeta(3) K^2) of the motion
+    # (3e-8 at K = 4000); the bound 1e-8 T^2/M is 1.2e-6 of the motion's peak (B_3 / 6 <= 0.008)
     assert_allclose(z, T**2 / (6 * M) * (x**3 - 1.5 * x**2 + 0.5 * x), rtol=0,
                     atol=1e-8 * T**2 / M)
 

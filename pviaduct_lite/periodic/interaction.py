@@ -92,9 +92,10 @@ def sawtooth_coefficients(j: NDArray, t0: float, v: float, L: float) -> NDArray:
 
 
 #: the harmonics |k| <= TAIL_HARMONICS of the wheel's part of the jump beyond N
-#: (:func:`jump_tail`); its terms fall as 1/k^3, so what is left out is (N / 20000)^2 of
-#: the tail: 2e-6 at N = 30, itself a small part of the body's motion
-TAIL_HARMONICS = 20000
+#: (:func:`jump_tail`); its terms fall as 1/k^3, so what is left out is (N / 4000)^2 of
+#: the tail (6e-5 at N = 30) and 1 / (2 zeta(3) 4000^2) = 3e-8 of the body's whole
+#: motion under the sawtooth
+TAIL_HARMONICS = 4000
 
 
 def jump_tail(j: NDArray, t: NDArray, t0: float, psi_dot: float, v: float, L: float,
@@ -109,10 +110,7 @@ def jump_tail(j: NDArray, t: NDArray, t0: float, psi_dot: float, v: float, L: fl
     Om = 2 * np.pi * k * v / L
     a = sawtooth_coefficients(k, t0, v, L) / (mass * (Om + psi_dot) ** 2)
     t = np.asarray(t, float)
-    out = np.empty(len(t), complex)
-    for i in range(0, len(t), 16):            # (16 x 40000) blocks
-        out[i:i + 16] = np.exp(1j * np.outer(t[i:i + 16], Om)) @ a
-    return np.exp(1j * psi_dot * t) * out
+    return np.exp(1j * psi_dot * t) * (np.exp(1j * np.outer(t, Om)) @ a)
 
 
 def suspension_compliance(p: Parameters, omega: NDArray) -> NDArray:
