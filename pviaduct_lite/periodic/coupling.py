@@ -125,7 +125,7 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
         11): the beam's response to the jump's sawtooth is exact at every harmonic, the
         unit responses' coefficients are taken without their own harmonic
         (:func:`~pviaduct_lite.periodic.sampling.unit_path_coefficients`), and the force
-        is k_c (z - w) with the jump's harmonics beyond N in z (:func:`_jump_force`).
+        is k_c (z - w) with the jump's harmonics beyond N in the wheel's motion z.
     acceleration : bool
         Also the deck acceleration under the vehicle (``ModelResult.acceleration``):
         the wave's -omega_s^2 u_s plus sum_j f_j d^2 chi_j/dt^2 at the fixed beam point
