@@ -146,9 +146,11 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     cr = seismic_response(p, plane, trace, cell=cell)
     x, t = units.contact.x, units.contact.t
     us = cr.beam_local(x, cell.spec.transverse) * np.exp(1j * trace.omega * t)
-    us_full = us
     s_hat = pc.coefficients(us, trace.psi_dot, units.j)
     c = pc.unit_coefficients(units.contact.chi, trace.psi_dot, units.j).T  # c[j, k]
+    # the joint's jump from both ends of the span, before the end sample is dropped
+    jump = (_joint_jump(p, pc, units.contact, units.j, trace.psi_dot, us)
+            if units.jump else None)
     contact = units.contact
     if pc.has_end:                 # the results at the paper's 60 samples
         x, t, us = x[:-1], t[:-1], us[:-1]
@@ -157,8 +159,6 @@ def vehicle_response(p: Parameters, plane: str, models: tuple[str, ...] = ("mass
     out = PlaneResult(plane=plane, x=x, t=t, trace=trace, seismic=us, contact=contact,
                       j=units.j, s_hat=s_hat, c=c, omega_k=omega_k, cell_response=cr,
                       path_contact=units.contact)
-    jump = (_joint_jump(p, pc, units.contact, units.j, trace.psi_dot, us_full)
-            if units.jump else None)
     for m in models:
         it = solve_interaction(p, m, units.j, c, s_hat, omega_k, jump=jump)
         induced = _induced(it, contact.chi, contact.chi_jump)

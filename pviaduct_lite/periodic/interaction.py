@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.parameters import Parameters
+from .sampling import path_frequencies
 
 
 class InteractionError(np.linalg.LinAlgError):
@@ -107,7 +108,7 @@ def jump_tail(j: NDArray, t: NDArray, t0: float, psi_dot: float, v: float, L: fl
     j = np.asarray(j)
     k = np.arange(-TAIL_HARMONICS, TAIL_HARMONICS + 1)
     k = k[(k < j.min()) | (k > j.max())]
-    Om = 2 * np.pi * k * v / L
+    Om = path_frequencies(k, v, L)
     a = sawtooth_coefficients(k, t0, v, L) / (mass * (Om + psi_dot) ** 2)
     t = np.asarray(t, float)
     return np.exp(1j * psi_dot * t) * (np.exp(1j * np.outer(t, Om)) @ a)
@@ -193,7 +194,7 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
         rhs = np.concatenate([Mw * w2 * s + Mw * gravity * d0,
                               Mv * w2 * s + Mv * gravity * d0])
     if jump is not None:
-        A, rhs = _with_jump(p, model, A, rhs, w2, jump, omega_k)
+        A, rhs = _with_jump(p, model, A, rhs, w2, jump)
     cond = float(np.linalg.cond(A))
     if not np.isfinite(cond) or cond > max_condition:
         raise InteractionError(
@@ -213,14 +214,14 @@ def solve_interaction(p: Parameters, model: str, j: NDArray, c: NDArray, s: NDAr
 
 
 def _with_jump(p: Parameters, model: str, A: NDArray, rhs: NDArray, w2: NDArray,
-               jump: JointJump, omega_k: NDArray) -> tuple[NDArray, NDArray]:
+               jump: JointJump) -> tuple[NDArray, NDArray]:
     """The system of :func:`solve_interaction` with the joint's jump J as the last
     unknown (see there): its column and the continuity row."""
     if not np.isfinite(p.k_c):
         raise ValueError("the joint's jump needs a contact spring (k_c finite): with a "
                          "rigid contact the wheel would have to follow the beam's step, "
                          "which no bounded force does (chapter 11)")
-    J = len(omega_k)
+    J = len(w2)
     z = jump.c_s + jump.sigma / p.k_c        # the wheel's motion per unit J
     if model == "mass":
         col = jump.sigma - p.M * w2 * z
