@@ -209,10 +209,10 @@ def test_stability_writes_a_verdict_per_vehicle_and_plane(tmp_path):
 
 def test_example_takes_a_named_setting_with_params_on_top(tmp_path):
     """``example --setting converged``: the sweep's converged base (k_c = 3e8 N/m, the
-    integrated path, eps = 0.3 1/s) with ``--param`` on top, the force that of the API at
-    those inputs; ``--setting paper``: the rigid contact and the DFT of the samples on
-    the same grid; ``--path`` overrides a setting's own (a small mesh: 12 beam and 4
-    pier elements, N = 3, 1001 frequencies)."""
+    joint's jump as an unknown on the jump grid, dt_elements = 1, eps = 0.3 1/s) with
+    ``--param`` on top, the force that of the API at those inputs; ``--setting paper``:
+    the rigid contact and the DFT of the samples; ``--path`` overrides a setting's own
+    (a small mesh: 12 beam and 4 pier elements, N = 3, 1001 frequencies)."""
     from pviaduct_lite.studies.claims import CONVERGED_NUMERICS, PAPER_NUMERICS
     from pviaduct_lite.studies.example import run_example
 
@@ -223,11 +223,13 @@ def test_example_takes_a_named_setting_with_params_on_top(tmp_path):
             *small)
     assert r.returncode == 0, r.stderr
     d = json.loads(conv.read_text())
-    assert (d["setting"], d["path"], d["eps"]) == ("converged", "integral",
+    assert (d["setting"], d["path"], d["eps"]) == ("converged", "jump",
                                                    CONVERGED_NUMERICS.eps)
     assert d["parameters"]["k_c"] == 1e9 and d["parameters"]["n_freq"] == 1001
-    p = Parameters.paper().replace(k_c=1e9, n_beam=12, n_pier=4, n_harmonics=3, n_freq=1001)
-    ex = run_example(p, eps=CONVERGED_NUMERICS.eps, path="integral")
+    assert d["parameters"]["dt_elements"] == 1
+    p = Parameters.paper().replace(k_c=1e9, n_beam=12, n_pier=4, n_harmonics=3, n_freq=1001,
+                                   dt_elements=1)
+    ex = run_example(p, eps=CONVERGED_NUMERICS.eps, path="jump")
     got = np.array([complex(*z) for z in d["mass"]["in"]["force"]])
     np.testing.assert_allclose(got, ex.planes["in"].models["mass"].force, rtol=1e-12)
     paper = tmp_path / "p.json"

@@ -30,9 +30,10 @@ from pviaduct_lite.model.parameters import ParameterError, Parameters  # noqa: E
 from pviaduct_lite.files.provenance import numerics_hash  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = dict(n_beam=12, n_pier=4, n_freq=601, n_harmonics=3, k_c=3e8)
+# the converged setting's contact and jump grid (dt_elements = 1) on a tiny mesh
+TINY = dict(n_beam=12, n_pier=4, n_freq=601, n_harmonics=3, k_c=3e8, dt_elements=1)
 BASE = Parameters.paper().replace(**TINY)
-NUMERICS = Numerics(eps=0.3, path="integral")     # = claims.CONVERGED_NUMERICS
+NUMERICS = Numerics(eps=0.3, path="jump")     # = claims.CONVERGED_NUMERICS
 TINY_ARGS = [a for k, v in TINY.items() if k != "k_c" for a in ("--param", f"{k}={v}")]
 PINNED = {v: "1" for v in sweep.THREAD_VARIABLES}
 # the grid of the first run: theta_s first and descending, so neither sorting nor the
@@ -268,10 +269,11 @@ base, points = json.loads(sys.argv[1])
 out = []
 for c in points:
     p = Parameters.paper().replace(**base, **c)
-    a = claim_point(p, Numerics(eps=0.3, path="integral"))
-    ex = run_example(p.replace(include_weight=True), eps=0.3, path="integral",
+    a = claim_point(p, Numerics(eps=0.3, path="jump"))
+    ex = run_example(p.replace(include_weight=True), eps=0.3, path="jump",
                      acceleration=True)
     b = claim_quantities(ex, harmonic_check(ex, 2))
+    # the verdict under the jump takes the integrated path (stability_path)
     b.update(stability_quantities(p, path="integral"))
     out.append({k: repr(v) for k, v in a.items()})
     assert {k: repr(v) for k, v in b.items()} == out[-1]

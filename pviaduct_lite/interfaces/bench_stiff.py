@@ -3,12 +3,12 @@
 
 Times the periodic method for one plane and both vehicles (the interaction force and the
 displacement under the vehicle, from the unit-load responses on) in three settings, at a
-contact spring k_c (default 1e9 N/m), the converged setting's window and frequencies
-(eps = 0.3 1/s, 8001 frequencies on 60 samples):
+contact spring k_c (default 1e9 N/m), chapter 9's fast window (eps = 0.3 1/s, 8001
+frequencies on 60 samples, 16001 on the jump grid):
 
-* today's converged path: the integrated path on 60 samples;
+* the converged path before chapter 11: the integrated path on 60 samples;
 * the jump as an unknown on the same 60 samples;
-* the jump on the jump grid (120 samples, twice the band: chapter 11's converged one).
+* the jump on the jump grid (120 samples, twice the band: chapter 11's, the converged setting's).
 
 Median and range of ``repeat`` runs per plane, in this process (the cell is built in
 each run).  Writes ``bench_stiff.json`` and ``bench_stiff.png`` to ``--out``.  SI units.

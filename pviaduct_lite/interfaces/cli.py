@@ -167,9 +167,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                        help="the paper's numerical example: both vehicles, both planes")
     e.add_argument("--setting", choices=["converged", "paper"], default=None,
                    help="a named setting of the sweep (chapter 9): converged (k_c = 3e8 "
-                        "N/m, the integrated path, eps = 0.3 1/s, 8001 frequencies) or "
-                        "paper (the rigid contact and the 60-sample DFT on that grid); "
-                        "--param, --path and --eps apply on top")
+                        "N/m, the joint's jump as an unknown on chapter 11's jump grid: "
+                        "120 samples per span, eps = 0.3 1/s, 16001 frequencies) or "
+                        "paper (the rigid contact and the 60-sample DFT, 8001 "
+                        "frequencies); --param, --path and --eps apply on top")
     e.add_argument("--path", choices=["samples", "integral", "jump"], default=None,
                    help="path coefficients: the paper's DFT of the samples (default), "
                         "the integrated path (chapter 8), or the integrated path with "
@@ -213,8 +214,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     sw.add_argument("--scheduler", default=None, metavar="ADDR",
                     help="a running Dask scheduler, e.g. tcp://HOST:8786 (no LocalCluster)")
     sw.add_argument("--setting", choices=["converged", "paper"], default="converged",
-                    help="converged: k_c = 3e8 N/m, integrated path (chapter 8); paper: "
-                         "rigid contact, the 60-sample DFT")
+                    help="converged: k_c = 3e8 N/m, the joint's jump as an unknown on "
+                         "the jump grid (chapter 11); paper: rigid contact, the 60-sample "
+                         "DFT")
     sw.add_argument("--param", action="append", metavar="NAME=VALUE",
                     help="override a parameter of the base point (repeatable)")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")

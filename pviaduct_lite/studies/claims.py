@@ -48,7 +48,7 @@ from .example import Example, model_comparison, run_example
 from ..model.parameters import ParameterError, Parameters
 from ..model.planes import DOF_NAMES, PLANES, TRANSVERSE
 from ..periodic.sampling import harmonics_for, sampling
-from .stability_map import stability_names, stability_quantities
+from .stability_map import stability_names, stability_path, stability_quantities
 
 
 @dataclass(frozen=True)
@@ -87,12 +87,15 @@ class Numerics:
         return asdict(self)
 
 
-#: the converged setting that chapter 8 confirms (contact spring, integrated path)
-#: on the fast grid of chapter 9: eps = 0.3 1/s with 8001 frequencies (eps T = 12.8 at
-#: v = 100 m/s; the periodic images are damped by e^{-12.8})
-CONVERGED = {"k_c": 3.0e8, "n_freq": 8001}
-CONVERGED_NUMERICS = Numerics(eps=0.3, path="integral")
-#: the paper's model (rigid contact, the 60-sample DFT of the path) on the same grid
+#: the converged setting: a contact spring with the joint's jump as an unknown, on the
+#: jump grid that chapter 11's time-domain check confirms (120 contact samples per span,
+#: dt_elements = 1, the band of eq. 3 to 188 Hz at v = 100 m/s), with chapter 9's fast
+#: frequency step: eps = 0.3 1/s, 16001 frequencies (window n_freq dt = 42.7 s, eps T =
+#: 12.8: the periodic images are damped by e^{-12.8})
+CONVERGED = {"k_c": 3.0e8, "n_freq": 16001, "dt_elements": 1}
+CONVERGED_NUMERICS = Numerics(eps=0.3, path="jump")
+#: the paper's model (rigid contact, the 60-sample DFT of the path) on chapter 9's fast
+#: grid (60 samples per span, 8001 frequencies)
 PAPER = {"k_c": math.inf, "n_freq": 8001}
 PAPER_NUMERICS = Numerics(eps=0.3, path="samples")
 
@@ -337,10 +340,7 @@ def claim_point(p: Parameters, numerics: Numerics = CONVERGED_NUMERICS) -> dict[
                      acceleration=True)
     out = claim_quantities(ex, harmonic_check(ex, numerics.lower_n(p.n_harmonics)))
     if numerics.stability:
-        # the free vibration has no jump formulation yet: its determinant takes the
-        # integrated path under the jump-corrected forced crossing (chapter 11)
-        path = "integral" if numerics.path == "jump" else numerics.path
-        out.update(stability_quantities(p, path=path))
+        out.update(stability_quantities(p, path=stability_path(numerics.path)))
     return out
 
 

@@ -60,13 +60,22 @@ def _memo(p: Parameters, setting: StabilitySetting, path: str) -> tuple:
     return tuple(out.items())
 
 
+def stability_path(path: str) -> str:
+    """The path rule of the stability verdict under a forced crossing with ``path``: the
+    free vibration has no form with the joint's jump yet, so under 'jump' (chapter 11)
+    its determinant takes the integrated path; 'integral' and 'samples' are their own."""
+    return "integral" if path == "jump" else path
+
+
 def stability_point(p: Parameters, numerics=None) -> dict[str, float]:
     """A sweep point of stability alone (the book's v x k_c maps): the quantities of
     :func:`stability_names`, with the path rule of ``numerics`` (a
-    :class:`~pviaduct_lite.studies.claims.Numerics`; default 'integral').  Pass it to
+    :class:`~pviaduct_lite.studies.claims.Numerics`, through :func:`stability_path`;
+    default 'integral').  Pass it to
     :func:`~pviaduct_lite.studies.sweep.run_sweep` as ``point`` with
     ``quantities=stability_names()``."""
-    return stability_quantities(p, path="integral" if numerics is None else numerics.path)
+    return stability_quantities(p, path="integral" if numerics is None
+                                else stability_path(numerics.path))
 
 
 def attach_stability(ds, stab):
