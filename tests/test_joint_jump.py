@@ -35,6 +35,26 @@ def test_joint_load_equals_banded_fe_solve(plane):
         assert np.abs(h1[b] - d1).max() <= 1e-5 * np.abs(d1).max()
 
 
+def test_joint_load_keeps_its_digits_near_a_free_wave():
+    # at low frequency and small k_0 the free uniform chain nearly has the wave e^{-ik_0x}:
+    # the particular solution of x e^{-ikx} applies A^{-1} twice and loses digits as
+    # (size / |det A|)^2 against its boundary correction (5e-4 relative at 0.28 Hz, the
+    # weight family out of plane, before such pairs went to the banded FE solve below
+    # JOINT_TOL); over the weight family's lowest frequencies the error is now within
+    # eps / JOINT_TOL^2 = 2.5e-7, bounded here by 1e-6
+    mlc = MovingLoadCell(build_cell(P, "out"), stride=2, with_end=True)
+    jl = JointLoad(mlc)
+    om = 2 * np.pi * np.linspace(-3.0, 3.0, 241) - 0.3j
+    k0 = om / P.v                                                  # psi' = 0
+    h0, h1 = jl.receptance(mlc.frequency_part(om), k0)
+    worst = 0.0
+    for b in range(len(om)):
+        d0, d1 = jl.direct(om[b], k0[b])
+        worst = max(worst, np.abs(h0[b] - d0).max() / np.abs(d0).max(),
+                    np.abs(h1[b] - d1).max() / np.abs(d1).max())
+    assert worst <= 1e-6, worst
+
+
 def test_sawtooth_coefficients_and_the_bodys_tail():
     # S(tau) = 1/2 - tau/T: its coefficients integrated numerically, and the body's motion
     # under it (Newton, M z'' = -S at psi' = 0) summed over all harmonics: the closed

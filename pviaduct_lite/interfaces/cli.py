@@ -168,7 +168,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     e.add_argument("--setting", choices=["converged", "paper"], default=None,
                    help="a named setting of the sweep (chapter 9): converged (k_c = 3e8 "
                         "N/m, the joint's jump as an unknown on chapter 11's jump grid: "
-                        "120 samples per span, eps = 0.3 1/s, 16001 frequencies) or "
+                        "120 samples per span, eps = 0.3 1/s, 12001 frequencies) or "
                         "paper (the rigid contact and the 60-sample DFT, 8001 "
                         "frequencies); --param, --path and --eps apply on top")
     e.add_argument("--path", choices=["samples", "integral", "jump"], default=None,

@@ -40,6 +40,13 @@ from .receptance import MovingLoadCell, load_moments
 
 _GAUSS = np.polynomial.legendre.leggauss(24)
 
+#: below this |det A| / (|A00 A11| + |A01 A10|) the pair (omega, k_0) is solved by the
+#: banded FE solve: the particular solution of x e^{-ikx} applies A^{-1} twice, so its
+#: cancellation against the boundary correction loses digits as (size / |det A|)^2
+#: (measured against the FE solve: 5e-4 relative at a ratio 3e-7, the weight family's
+#: lowest frequencies out of plane); at 3e-5 the loss is at most about eps / 9e-10 = 2.5e-7
+JOINT_TOL = 3e-5
+
 
 def first_moments(k: NDArray, h: float, sign: float) -> NDArray:
     """g1(k) = int_0^h N(s)^T s e^{-iks} ds for the Hermite element: (..., 4).
@@ -70,6 +77,7 @@ class JointLoad:
     def __init__(self, mlc: MovingLoadCell) -> None:
         self.mlc = mlc
         self._direct = None
+        self._element_dofs = None
 
     def receptance(self, fp: dict, k0: NDArray) -> tuple[NDArray, NDArray]:
         """(h0, h1), each (B, C): the transverse displacement at the contact nodes under
@@ -88,7 +96,7 @@ class JointLoad:
         a = g1[:2] + e * (g1[2:] - h * g0[2:])
         det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
         size = np.abs(A[0, 0] * A[1, 1]) + np.abs(A[0, 1] * A[1, 0])
-        bad = np.abs(det) <= m.singular_tol * size
+        bad = np.abs(det) <= JOINT_TOL * size
         det = np.where(bad, 1.0, det)
 
         def solve2(rhs):
@@ -151,27 +159,31 @@ class JointLoad:
         return 0.5 * h0 - h1 / self.mlc.p.L
 
     # ------------------------------------------------------------ reference
-    def load_vector(self, k: complex, power: int) -> NDArray:
-        """Consistent nodal load of x^power e^{-ikx} (x local to the cell, power 0 or 1)."""
+    def load_vector(self, k: complex, power: int | None = None) -> NDArray:
+        """Consistent nodal load of x^power e^{-ikx} (x local to the cell, power 0 or 1);
+        power None: both, as the columns of an (ndof, 2) array."""
         m, c = self.mlc, self.mlc.cell
-        w, phi = c.spec.beam.w, c.spec.beam.phi
-        f = np.zeros(c.ndof, complex)
+        if self._element_dofs is None:
+            w, phi = c.spec.beam.w, c.spec.beam.phi
+            el = np.arange(m.p.n_beam)
+            self._element_dofs = np.stack([c.beam_dof(el, w), c.beam_dof(el, phi),
+                                           c.beam_dof(el + 1, w), c.beam_dof(el + 1, phi)],
+                                          axis=1)                           # (E, 4)
         kk = np.array([k])
         g0 = load_moments(kk, m.h, m.sign)[0]
         g1 = first_moments(kk, m.h, m.sign)[0]
-        for el in range(m.p.n_beam):
-            x0 = el * m.h
-            g = g0 if power == 0 else x0 * g0 + g1
-            idx = [c.beam_dof(el, w), c.beam_dof(el, phi), c.beam_dof(el + 1, w),
-                   c.beam_dof(el + 1, phi)]
-            f[idx] += np.exp(-1j * k * x0) * g
-        return f
+        x0 = np.arange(m.p.n_beam) * m.h
+        ph = np.exp(-1j * k * x0)[:, None]
+        f = np.zeros((c.ndof, 2), complex)
+        np.add.at(f[:, 0], self._element_dofs, ph * g0[None, :])
+        np.add.at(f[:, 1], self._element_dofs, ph * (x0[:, None] * g0[None, :] + g1[None, :]))
+        return f if power is None else f[:, power]
 
     def direct(self, omega: complex, k: complex) -> tuple[NDArray, NDArray]:
-        """(h0, h1) at the contact nodes by the banded FE solve (the reference)."""
+        """(h0, h1) at the contact nodes by the banded FE solve (one factorization)."""
         if self._direct is None:
             self._direct = FloquetSolver(self.mlc.cell)
         c = self.mlc.cell
         dofs = c.beam_dof(self.mlc.contacts, c.spec.transverse)
-        return tuple(self._direct.solve(omega, k, self.load_vector(k, pw))[dofs]
-                     for pw in (0, 1))
+        u = self._direct.solve(omega, k, self.load_vector(k))[dofs]
+        return u[:, 0], u[:, 1]

@@ -89,10 +89,11 @@ class Numerics:
 
 #: the converged setting: a contact spring with the joint's jump as an unknown, on the
 #: jump grid that chapter 11's time-domain check confirms (120 contact samples per span,
-#: dt_elements = 1, the band of eq. 3 to 188 Hz at v = 100 m/s), with chapter 9's fast
-#: frequency step: eps = 0.3 1/s, 16001 frequencies (window n_freq dt = 42.7 s, eps T =
-#: 12.8: the periodic images are damped by e^{-12.8})
-CONVERGED = {"k_c": 3.0e8, "n_freq": 16001, "dt_elements": 1}
+#: dt_elements = 1, the band of eq. 3 to 188 Hz at v = 100 m/s) and chapter 9's fast
+#: window eps = 0.3 1/s with 12001 frequencies (window n_freq dt = 32 s, eps T = 9.6: the
+#: periodic images are damped by e^{-9.6} = 7e-5; against 32001 frequencies and eps =
+#: 0.15 the ratios move by 1e-4 at most, with 8001 by 2e-3)
+CONVERGED = {"k_c": 3.0e8, "n_freq": 12001, "dt_elements": 1}
 CONVERGED_NUMERICS = Numerics(eps=0.3, path="jump")
 #: the paper's model (rigid contact, the 60-sample DFT of the path) on chapter 9's fast
 #: grid (60 samples per span, 8001 frequencies)
