@@ -8,8 +8,8 @@ frequencies on 60 samples, 16001 on the jump grid):
 
 * the converged path before chapter 11: the integrated path on 60 samples;
 * the jump as an unknown on the same 60 samples;
-* the jump on the jump grid (120 samples, twice the band: chapter 11's; the converged setting takes it with 12001
-frequencies).
+* the jump on the jump grid (120 samples, twice the band: chapter 11's; the converged
+  setting takes it with 12001 frequencies).
 
 Median and range of ``repeat`` runs per plane, in this process (the cell is built in
 each run).  Writes ``bench_stiff.json`` and ``bench_stiff.png`` to ``--out``.  SI units.
