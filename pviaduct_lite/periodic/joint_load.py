@@ -40,11 +40,12 @@ from .receptance import MovingLoadCell, load_moments
 
 _GAUSS = np.polynomial.legendre.leggauss(24)
 
-#: below this |det A| / (|A00 A11| + |A01 A10|) the pair (omega, k_0) is solved by the
-#: banded FE solve: the particular solution of x e^{-ikx} applies A^{-1} twice, so its
-#: cancellation against the boundary correction loses digits as (size / |det A|)^2
-#: (measured against the FE solve: 5e-4 relative at a ratio 3e-7, the weight family's
-#: lowest frequencies out of plane); at 3e-5 the loss is at most about eps / 9e-10 = 2.5e-7
+#: below this ratio abs(det A) / (abs(A00 A11) + abs(A01 A10)) the pair (omega, k_0) is
+#: solved by the banded FE solve: the particular solution of x e^{-ikx} applies A^{-1}
+#: twice, so its cancellation against the boundary correction loses digits as the square
+#: of the inverse ratio (measured against the FE solve: 5e-4 relative at a ratio of 3e-7,
+#: the weight family's lowest frequencies out of plane); at 3e-5 the loss is at most about
+#: eps / 9e-10 = 2.5e-7
 JOINT_TOL = 3e-5
 
 
