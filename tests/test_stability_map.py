@@ -49,3 +49,17 @@ def test_a_rigid_contact_is_undecided():
     q = sm.stability_quantities(TINY.replace(k_c=math.inf))
     assert all(math.isnan(q[f"stable_{m}_{pl}"]) for m in ("mass", "mss")
                for pl in ("in", "out"))
+
+
+def test_a_jump_point_takes_the_integrated_verdict():
+    """The free vibration has no form with the joint's jump: a sweep or claim point with
+    path 'jump' (the converged setting) gets the integrated path's verdict, not an
+    error."""
+    from pviaduct_lite.studies.claims import Numerics
+
+    assert sm.stability_path("jump") == "integral"
+    got = sm.stability_point(TINY, Numerics(path="jump"))
+    want = {k: float(v) for k, v in sm.stability_quantities(TINY, path="integral").items()}
+    assert set(got) == set(want)
+    for k, v in want.items():
+        assert got[k] == v or (math.isnan(v) and math.isnan(got[k])), k

@@ -4,8 +4,9 @@ Two studies of the interaction force and the displacement under the vehicle, in-
 by default:
 
 * :func:`n_study`: the change with the truncation N at several contact springs, both
-  paths ('integral', the converged one before chapter 11, and 'jump', the joint's jump as an unknown)
-  from one set of unit-load responses, against the jump-corrected result at the largest N;
+  paths ('integral', the converged one before chapter 11, and 'jump', the joint's jump
+  as an unknown) from one set of unit-load responses, against the jump-corrected result
+  at the largest N;
 * :func:`time_domain_check`: each variant against the time-domain solver at dt -> 0
   (two steps, Richardson), chapter 8's independent check.
 
